@@ -176,7 +176,14 @@ impl Basis {
         }
         let inverse = invert(&matrix).ok_or(BasisError::Singular)?;
         let identity = (0..n).all(|i| {
-            (0..n).all(|j| matrix[i][j] == if i == j { Rational::one() } else { Rational::zero() })
+            (0..n).all(|j| {
+                matrix[i][j]
+                    == if i == j {
+                        Rational::one()
+                    } else {
+                        Rational::zero()
+                    }
+            })
         });
         let size = 1usize << n;
         let blade_to_ortho = (0..size).map(|b| outermorphism(&matrix, b)).collect();
@@ -456,7 +463,13 @@ fn invert(m: &[Vec<Rational>]) -> Option<Vec<Vec<Rational>>> {
     let mut inv: Vec<Vec<Rational>> = (0..n)
         .map(|i| {
             (0..n)
-                .map(|j| if i == j { Rational::one() } else { Rational::zero() })
+                .map(|j| {
+                    if i == j {
+                        Rational::one()
+                    } else {
+                        Rational::zero()
+                    }
+                })
                 .collect()
         })
         .collect();
@@ -535,8 +548,12 @@ mod tests {
     #[test]
     fn singular_change_is_rejected() {
         let (z, o) = (q(0, 1), q(1, 1));
-        let err = Basis::with_change(&["a", "b"], &[1, 1], &[("x", vec![o, o]), ("y", vec![o, o])])
-            .unwrap_err();
+        let err = Basis::with_change(
+            &["a", "b"],
+            &[1, 1],
+            &[("x", vec![o, o]), ("y", vec![o, o])],
+        )
+        .unwrap_err();
         assert_eq!(err, BasisError::Singular);
         let _ = z;
     }

@@ -207,7 +207,12 @@ impl<T: Scalar, A: Algebra, const N: usize> Multivector<T, A, N> {
                     for b in 0..N {
                         let (s, k) = blade::outer_product(a, b);
                         if s != 0 {
-                            accumulate(&mut out.coeffs[k], self.coeffs[a] * rhs.coeffs[b], s as i64, 1);
+                            accumulate(
+                                &mut out.coeffs[k],
+                                self.coeffs[a] * rhs.coeffs[b],
+                                s as i64,
+                                1,
+                            );
                         }
                     }
                 }
@@ -327,7 +332,9 @@ impl<T, A, const N: usize> IndexMut<usize> for Multivector<T, A, N> {
 
 impl<T: fmt::Debug, A: Algebra, const N: usize> fmt::Debug for Multivector<T, A, N> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("Multivector").field("coeffs", &&self.coeffs[..]).finish()
+        f.debug_struct("Multivector")
+            .field("coeffs", &&self.coeffs[..])
+            .finish()
     }
 }
 
@@ -419,7 +426,10 @@ mod alloc_free_buffer {
     }
     impl Buffer {
         pub fn new() -> Self {
-            Buffer { bytes: [0; 64], len: 0 }
+            Buffer {
+                bytes: [0; 64],
+                len: 0,
+            }
         }
         pub fn clear(&mut self) {
             self.len = 0;

@@ -35,7 +35,9 @@ impl DynAlgebra {
 
     /// An orthogonal basis with these squares, named `e1 … en`.
     pub fn from_squares(squares: &[i64]) -> Result<Self, BasisError> {
-        let names: Vec<String> = (1..=squares.len()).map(|i| alloc::format!("e{i}")).collect();
+        let names: Vec<String> = (1..=squares.len())
+            .map(|i| alloc::format!("e{i}"))
+            .collect();
         let refs: Vec<&str> = names.iter().map(String::as_str).collect();
         Ok(Self::new(Basis::orthogonal(&refs, squares)?))
     }
@@ -100,7 +102,10 @@ impl DynAlgebra {
     /// If a slice does not have [`size`](Self::size) coefficients.
     pub fn product_into<T: Scalar>(&self, op: Product, a: &[T], b: &[T], out: &mut [T]) {
         let n = self.size();
-        assert!(a.len() == n && b.len() == n && out.len() == n, "multivector size mismatch");
+        assert!(
+            a.len() == n && b.len() == n && out.len() == n,
+            "multivector size mismatch"
+        );
         out.iter_mut().for_each(|c| *c = T::zero());
         match op {
             Product::Commutator => {
@@ -168,7 +173,11 @@ impl DynAlgebra {
 
     /// The inverse of a versor, `ã / (a ã)`; `None` unless `a ã` is a non-zero scalar
     /// (to within `tolerance` relative to its size).
-    pub fn versor_inverse<T: Scalar + Signed + PartialOrd>(&self, a: &[T], tolerance: T) -> Option<Vec<T>> {
+    pub fn versor_inverse<T: Scalar + Signed + PartialOrd>(
+        &self,
+        a: &[T],
+        tolerance: T,
+    ) -> Option<Vec<T>> {
         let r = self.unary(Unary::Reverse, a);
         let aa = self.product(Product::Geometric, a, &r);
         let s = aa[0];

@@ -1,0 +1,6 @@
+//! Conformal geometric algebra G(4,1,0) for serial robot arms.
+#![forbid(unsafe_code)]
+
+pub mod chain;
+pub mod plot;
+pub mod urdf;
