@@ -1120,13 +1120,11 @@ fn draw_arm<DB: DrawingBackend>(
             px.stroke(TRAIL_COLOR, 1),
         )))?;
     }
-    // Target path over the whole run.
-    chart.draw_series(DashedLineSeries::new(
-        scene.ref_path.iter().copied(),
-        px.i(7),
-        px.i(4),
+    // Target path over the whole run (solid: the laps of a periodic path would shift dashes).
+    chart.draw_series(std::iter::once(PathElement::new(
+        scene.ref_path.clone(),
         px.stroke(TARGET_COLOR, 2),
-    ))?;
+    )))?;
     // Target orientation (dashed) and the current target point.
     if finite3(&target) {
         if finite3(&dir_ref) {
@@ -1255,10 +1253,10 @@ fn draw_snapshots<DB: DrawingBackend>(
     let sub = match stopped_note(rec) {
         Some(s) => s,
         None if scene.has_skeleton => "links dark blue, joints orange, tool point and tool \
-             line red; target path dashed green, current target ⊕; thin blue: tool path so far"
+             line red; target path green, current target ⊕ with its direction dashed; thin blue: tool path so far"
             .into(),
-        None => "no skeleton recorded: tool point and tool line red; target path dashed \
-             green, current target ⊕; thin blue: tool path so far"
+        None => "no skeleton recorded: tool point and tool line red; target path green, \
+             current target ⊕ with its direction dashed; thin blue: tool path so far"
             .into(),
     };
     let (w, _) = root.dim_in_pixel();

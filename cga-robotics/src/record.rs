@@ -256,24 +256,21 @@ impl RunRecord {
         self.t.is_empty()
     }
 
-    /// The sample at index `k` (cloned), `None` past the end.
+    /// The sample at index `k` (cloned), `None` past the end (or if some vector is short).
     pub fn sample(&self, k: usize) -> Option<Sample> {
-        if k >= self.len() || self.validate().is_err() {
-            return None;
-        }
         Some(Sample {
-            t: self.t[k],
-            q: self.q[k].clone(),
-            qd: self.qd[k].clone(),
-            tau: self.tau[k].clone(),
-            pos: self.pos[k],
-            dir: self.dir[k],
-            pos_ref: self.pos_ref[k],
-            dir_ref: self.dir_ref[k],
-            e_pos: self.e_pos[k],
-            e_ang: self.e_ang[k],
-            s: self.s[k].clone(),
-            mu: self.mu[k].clone(),
+            t: *self.t.get(k)?,
+            q: self.q.get(k)?.clone(),
+            qd: self.qd.get(k)?.clone(),
+            tau: self.tau.get(k)?.clone(),
+            pos: *self.pos.get(k)?,
+            dir: *self.dir.get(k)?,
+            pos_ref: *self.pos_ref.get(k)?,
+            dir_ref: *self.dir_ref.get(k)?,
+            e_pos: *self.e_pos.get(k)?,
+            e_ang: *self.e_ang.get(k)?,
+            s: self.s.get(k)?.clone(),
+            mu: self.mu.get(k)?.clone(),
             skeleton: self.skeleton.get(k).cloned().unwrap_or_default(),
         })
     }
@@ -779,7 +776,7 @@ impl fmt::Display for Summary {
             }
         };
         stats(f, "after settling", &self.after_settling)?;
-        stats(f, "after 2 s     ", &self.after_2s)?;
+        stats(f, "after 2 s", &self.after_2s)?;
         if let (Some(p), Some(a)) = (self.final_e_pos_cm, self.final_e_ang_deg) {
             writeln!(f, "final error: e_pos {} cm, e_ang {}°", G(p), G(a))?;
         }

@@ -660,7 +660,8 @@ fn figure_errors() {
 #[ignore = "timing run; use --release"]
 fn render_time_paper_sized_run() {
     let rec = paper_like_record(10_001, 1e-3);
-    let dir = match std::env::var_os("CGA_FIGURE_DIR") {
+    let keep = std::env::var_os("CGA_FIGURE_DIR");
+    let dir = match &keep {
         Some(d) => PathBuf::from(d),
         None => temp_dir("fig-paper"),
     };
@@ -677,6 +678,9 @@ fn render_time_paper_sized_run() {
         dir.display()
     );
     println!("{}", rec.summarize(0.01, 0.1));
+    if keep.is_none() {
+        std::fs::remove_dir_all(&dir).ok();
+    }
     assert!(gif < 3_000_000, "arm.gif is {gif} bytes");
     if !cfg!(debug_assertions) {
         assert!(elapsed.as_secs_f64() < 3.0, "{elapsed:?}");
