@@ -921,15 +921,12 @@ fn dense_inverse<A: Algebra, const N: usize>(alg: &DynAlgebra, a: &[f64]) -> Res
     }
 }
 
-// ---- known ga-core bugs: minimal failing tests, ignored until fixed ----
-// Run them with `cargo test -p ga --test axioms_dense -- --ignored`.
+// ---- regression tests for two ga-core bugs found by this suite (now fixed) ----
 
-/// The commutator computes `(ab − ba) · from_ratio(1, 2)`, and `from_ratio(1, 2)`
-/// truncates to 0 for an integer scalar, so the commutator of integer multivectors
-/// is always 0, although in an orthogonal basis `(e_A e_B − e_B e_A)/2` is integral
+/// The commutator once computed `(ab − ba) · from_ratio(1, 2)`, which truncates to 0
+/// for an integer scalar; it must stay exact, although in an orthogonal basis `(e_A e_B − e_B e_A)/2` is integral
 /// (0 or `e_A e_B`).
 #[test]
-#[ignore = "ga-core bug: integer commutator is always 0 (dense.rs:191, dynamic.rs:114)"]
 fn commutator_of_integer_multivectors() {
     type G3i = Multivector<i64, Signature<3, 0, 0>, 8>;
     let (e1, e2, e12) = (
@@ -955,12 +952,11 @@ fn commutator_of_integer_multivectors() {
     );
 }
 
-/// `Multivector::versor_inverse` requires every non-scalar coefficient of `a ã` to be
-/// exactly 0, so rounding makes it return `None` for ordinary f64 versors, here the
+/// `Multivector::versor_inverse` once required every non-scalar coefficient of `a ã`
+/// to be exactly 0, so rounding made it return `None` for ordinary f64 versors, here the
 /// rotor `(0.1 e1 + 0.2 e2 + 0.3 e3)(0.4 e1 + 0.5 e2 + 0.6 e3)`, whose `a ã` has an
 /// `e13` coefficient of −1.2e-18. (`DynAlgebra::versor_inverse` takes a tolerance.)
 #[test]
-#[ignore = "ga-core bug: Multivector::versor_inverse is None for f64 versors (dense.rs:288)"]
 fn versor_inverse_of_an_f64_rotor() {
     type G3 = Multivector<f64, Signature<3, 0, 0>, 8>;
     let v = |x: f64, y: f64, z: f64| {

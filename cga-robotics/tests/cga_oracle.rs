@@ -5,7 +5,7 @@
 //! the complement do, and are checked in the oracle's own basis by the workspace tests.
 
 use cga_robotics::cga::{self, orthonormal, Dense};
-use ga::{FatDot, Geometric, LeftContraction, Outer, RightContraction, Sandwich, ScalarProduct};
+use ga::{FatDot, Geometric, LeftContraction, Outer, RightContraction, ScalarProduct};
 use serde::Deserialize;
 
 #[derive(Deserialize)]
@@ -109,28 +109,6 @@ macro_rules! binary {
     };
 }
 
-fn sandwich(a: Typed, b: Typed) -> Option<Dense> {
-    macro_rules! with_b {
-        ($x:expr) => {
-            match b {
-                Typed::Scalar(y) => Some($x.sandwich(y).dense()),
-                Typed::Point(y) => Some($x.sandwich(y).dense()),
-                Typed::PointPair(y) => Some($x.sandwich(y).dense()),
-                Typed::Circle(y) => Some($x.sandwich(y).dense()),
-                Typed::Sphere(y) => Some($x.sandwich(y).dense()),
-                Typed::Pseudoscalar(y) => Some($x.sandwich(y).dense()),
-                Typed::Even(y) => Some($x.sandwich(y).dense()),
-                Typed::Odd(y) => Some($x.sandwich(y).dense()),
-            }
-        };
-    }
-    match a {
-        Typed::Even(x) => with_b!(x),
-        Typed::Odd(x) => with_b!(x),
-        _ => None,
-    }
-}
-
 fn unary(op: &str, a: Typed) -> Option<Dense> {
     macro_rules! each {
         ($($v:ident),*) => {
@@ -142,13 +120,6 @@ fn unary(op: &str, a: Typed) -> Option<Dense> {
                     _ => None,
                 },)*
             }
-        };
-    }
-    if op == "inverse" {
-        return match a {
-            Typed::Even(x) => x.inverse().map(|v| v.dense()),
-            Typed::Odd(x) => x.inverse().map(|v| v.dense()),
-            _ => None,
         };
     }
     each!(
@@ -206,11 +177,10 @@ fn null_basis_types_match_orthonormal_oracle() {
                 skipped += 1;
                 continue;
             };
-            if case.op == "sandwich" {
-                sandwich(a, b)
-            } else {
-                binary!(case.op.as_str(), a, b; Scalar, Point, PointPair, Circle, Sphere, Pseudoscalar, Even, Odd)
-            }
+            // `sandwich` and `inverse` are typed only for the declared versors (rotor,
+            // translator, motor), which do not hold whole grades; the dense route checks
+            // them in the workspace tests.
+            binary!(case.op.as_str(), a, b; Scalar, Point, PointPair, Circle, Sphere, Pseudoscalar, Even, Odd)
         };
         let Some(result) = result else {
             skipped += 1;

@@ -188,9 +188,9 @@ impl<T: Scalar, A: Algebra, const N: usize> Multivector<T, A, N> {
             Product::Commutator => {
                 let ab = self.product(Product::Geometric, rhs);
                 let ba = rhs.product(Product::Geometric, self);
-                let half = T::from_ratio(1, 2);
+                let two = T::one() + T::one();
                 for k in 0..N {
-                    out.coeffs[k] = (ab.coeffs[k] - ba.coeffs[k]) * half;
+                    out.coeffs[k] = (ab.coeffs[k] - ba.coeffs[k]) / two;
                 }
             }
             Product::Regressive => {
@@ -279,13 +279,13 @@ impl<T: Scalar, A: Algebra, const N: usize> Multivector<T, A, N> {
         self.product(Product::Scalar, &self.reverse()).coeffs[0]
     }
 
-    /// The inverse of a versor, `ã / (a ã)`; `None` when `a ã` is not an invertible
-    /// scalar.
+    /// The inverse of a versor, `ã / ⟨a ã⟩₀`; `None` when `⟨a ã⟩₀` is zero. For a
+    /// versor `a ã` is that scalar (up to rounding); for other values the result is not
+    /// an inverse.
     pub fn versor_inverse(&self) -> Option<Self> {
         let r = self.reverse();
-        let aa = self.geometric(&r);
-        let s = aa.coeffs[0];
-        if s == T::zero() || aa.coeffs[1..].iter().any(|c| *c != T::zero()) {
+        let s = self.product(Product::Scalar, &r).coeffs[0];
+        if s == T::zero() {
             return None;
         }
         Some(r.scale(T::one() / s))

@@ -111,9 +111,9 @@ impl DynAlgebra {
             Product::Commutator => {
                 let ab = self.product(Product::Geometric, a, b);
                 let ba = self.product(Product::Geometric, b, a);
-                let half = T::from_ratio(1, 2);
+                let two = T::one() + T::one();
                 for k in 0..n {
-                    out[k] = (ab[k] - ba[k]) * half;
+                    out[k] = (ab[k] - ba[k]) / two;
                 }
             }
             Product::Regressive => {

@@ -351,7 +351,7 @@ pub const BASIS: [&str; {n}] = [{names}];
         let one = if t.masks.contains(&0) {
             let fields = map_fields(&|b| if b.mask == 0 { "o".into() } else { "z".into() });
             format!(
-                "/// The scalar one.\n#[inline] pub fn one() -> Self {{ let z = <T as {k}::num_traits::Zero>::zero(); let o = <T as {k}::num_traits::One>::one(); Self {{ {fields} }} }}"
+                "/// The scalar one.\n#[inline] pub fn one() -> Self {{ let z = T::zero(); let o = T::one(); Self {{ {fields} }} }}"
             )
         } else {
             String::new()
@@ -402,6 +402,13 @@ pub const BASIS: [&str; {n}] = [{names}];
         let comp_name = self.out_name(comp_out);
         let comp_expr = self.construct(comp_out, &comp_polys, &vars);
         let versor_methods = if t.versor {
+            let sandwich = format!(
+                r#"
+    /// The full sandwich `a b ã` with every blade it produces (no projection): the
+    /// oracle's `sandwich`. Computed densely; use `>>` for the closed form.
+    #[inline]
+    pub fn sandwich<B: Into<Dense<T>>>(self, b: B) -> Dense<T> {{ self.to_dense().sandwich(&b.into()) }}"#
+            );
             let inv = map_fields(&|b| {
                 let s = blade::reverse_sign(blade::grade(b.mask));
                 format!("{}self.{} * r", if s < 0 { "-" } else { "" }, b.field)
@@ -412,10 +419,10 @@ pub const BASIS: [&str; {n}] = [{names}];
     #[inline]
     pub fn inverse(self) -> Option<Self> {{
         let n = self.norm_squared();
-        if n == <T as {k}::num_traits::Zero>::zero() {{ return None; }}
-        let r = <T as {k}::num_traits::One>::one() / n;
+        if n == T::zero() {{ return None; }}
+        let r = T::one() / n;
         Some(Self {{ {inv} }})
-    }}"#
+    }}{sandwich}"#
             )
         } else {
             String::new()
@@ -439,7 +446,7 @@ impl<T: {k}::Scalar> {name}<T> {{
     pub const fn new({params}) -> Self {{ Self {{ {field_list} }} }}
     /// Zero.
     #[inline]
-    pub fn zero() -> Self {{ let z = <T as {k}::num_traits::Zero>::zero(); Self {{ {zero_fields} }} }}
+    pub fn zero() -> Self {{ let z = T::zero(); Self {{ {zero_fields} }} }}
     {one}
     /// A value from its coefficients, in declared order.
     #[inline]
@@ -467,7 +474,7 @@ impl<T: {k}::Scalar> {name}<T> {{
     pub fn conjugate(self) -> Self {{ Self {{ {conj} }} }}
     /// The grade-`k` part.
     #[inline]
-    pub fn grade(self, k: u32) -> Self {{ let z = <T as {k}::num_traits::Zero>::zero(); Self {{ {grade} }} }}
+    pub fn grade(self, k: u32) -> Self {{ let z = T::zero(); Self {{ {grade} }} }}
     /// `⟨a ã⟩₀`, the squared norm (negative or zero for some blades of indefinite metrics).
     #[inline]
     pub fn norm_squared(self) -> T {{ {norm_expr} }}
@@ -682,7 +689,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
     #[inline]
     pub fn exp(self) -> {tname}<T> {{
         let z = T::zero();
-        let half = <T as {k}::Scalar>::from_ratio(1, 2);
+        let half = T::from_ratio(1, 2);
         let alpha = {alpha};
         {beta_lets}
         let beta_sq = {beta_sq_expr};
@@ -807,8 +814,13 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         }
     }
 
+    /// `a + b` and `a − b` for the same type and for nested types (the result is the
+    /// larger one); other sums go through `to_dense()`.
     fn sums(&mut self, ai: usize, bi: usize) {
         let (a, b) = (self.ty(ai), self.ty(bi));
+        if !(a.masks.is_subset(&b.masks) || b.masks.is_subset(&a.masks)) {
+            return;
+        }
         let masks: BTreeSet<usize> = a.masks.union(&b.masks).copied().collect();
         let out = match self.m.smallest_type(&masks) {
             Some(i) => Out::Type(i),
@@ -868,7 +880,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         let (an, bn) = (a.name.to_string(), b.name.to_string());
         let _ = write!(
             self.code,
-            "impl<T: {k}::Scalar> From<{an}<T>> for {bn}<T> {{ #[inline] #[allow(unused_variables)] fn from(v: {an}<T>) -> {bn}<T> {{ let z = <T as {k}::num_traits::Zero>::zero(); {bn} {{ {fields} }} }} }}\n"
+            "impl<T: {k}::Scalar> From<{an}<T>> for {bn}<T> {{ #[inline] #[allow(unused_variables)] fn from(v: {an}<T>) -> {bn}<T> {{ let z = T::zero(); {bn} {{ {fields} }} }} }}\n"
         );
     }
 
@@ -877,7 +889,6 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
     fn apply(&mut self, ai: usize, bi: usize) {
         let k = self.k.clone();
         let (a, b) = (self.ty(ai), self.ty(bi));
-        let na = a.blades.len();
         // out[k] = Σ_j b_j Σ_{i,l} c a_i a_l
         let mut full: BTreeMap<usize, BTreeMap<usize, Poly>> = BTreeMap::new(); // k -> j -> poly in (i,l)
         for (x, bx) in a.blades.iter().enumerate() {
@@ -928,7 +939,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         // Expression of output blade k: Σ_j b_j (Σ c m).
         let blade_expr = |kk: usize, negate: bool, mults: &mut usize| -> String {
             let Some(by_j) = full.get(&kk) else {
-                return format!("<T as {k}::num_traits::Zero>::zero()");
+                return format!("T::zero()");
             };
             let mut parts = Vec::new();
             for (j, p) in by_j {
@@ -960,29 +971,6 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
             self.code,
             "impl<T: {k}::Scalar> {k}::Apply<{bn}<T>> for {an}<T> {{ #[inline] #[allow(unused_variables)] fn apply(self, b: {bn}<T>) -> {bn}<T> {{ let a = self; {mono_lets} {bn} {{ {fields} }} }} }}\n\
              impl<T: {k}::Scalar> ::core::ops::Shr<{bn}<T>> for {an}<T> {{ type Output = {bn}<T>; #[inline] fn shr(self, b: {bn}<T>) -> {bn}<T> {{ {k}::Apply::apply(self, b) }} }}\n"
-        );
-        // The full sandwich, every blade, in the smallest type holding it.
-        let mut polys = Polys::new();
-        for (kk, by_j) in &full {
-            let mut p = Poly::default();
-            for (j, inner) in by_j {
-                for (m, c) in &inner.terms {
-                    let mut mono = m.clone();
-                    mono.push((na + *j) as u16);
-                    p.add(mono, *c);
-                }
-            }
-            polys.insert(*kk, p);
-        }
-        polys.retain(|_, p| !p.is_zero());
-        let out = self.result_type(&polys);
-        let mut vars = avars.clone();
-        vars.extend(bvars);
-        let body = self.construct(out, &polys, &vars);
-        let on = self.out_name(out);
-        let _ = write!(
-            self.code,
-            "impl<T: {k}::Scalar> {k}::Sandwich<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] #[allow(unused_variables)] fn sandwich(self, b: {bn}<T>) -> {on} {{ let a = self; {body} }} }}\n"
         );
     }
 }

@@ -54,7 +54,7 @@ impl Poly {
     /// and `k` the façade crate's path.
     pub fn emit(&self, vars: &[String], krate: &str) -> String {
         if self.terms.is_empty() {
-            return format!("<T as {krate}::num_traits::Zero>::zero()");
+            return "T::zero()".to_string();
         }
         let mut groups: BTreeMap<Rational, Vec<(bool, &Vec<u16>)>> = BTreeMap::new();
         for (mono, c) in &self.terms {
@@ -72,7 +72,7 @@ impl Poly {
             let mut sorted: Vec<&(bool, &Vec<u16>)> = terms.iter().collect();
             sorted.sort_by_key(|(neg, _)| *neg);
             for (ti, (neg, mono)) in sorted.iter().enumerate() {
-                let m = monomial(mono, vars, krate);
+                let m = monomial(mono, vars);
                 match (ti, neg) {
                     (0, false) => sum.push_str(&m),
                     (0, true) => {
@@ -94,7 +94,7 @@ impl Poly {
             } else {
                 let _ = write!(
                     out,
-                    "<T as {krate}::Scalar>::from_ratio({}, {}) * ({sum})",
+                    "T::from_ratio({}, {}) * ({sum})",
                     magnitude.numer(),
                     magnitude.denom()
                 );
@@ -104,9 +104,9 @@ impl Poly {
     }
 }
 
-fn monomial(mono: &[u16], vars: &[String], krate: &str) -> String {
+fn monomial(mono: &[u16], vars: &[String]) -> String {
     if mono.is_empty() {
-        return format!("<T as {krate}::num_traits::One>::one()");
+        return "T::one()".to_string();
     }
     mono.iter()
         .map(|&v| vars[v as usize].as_str())

@@ -1,16 +1,57 @@
-//! Expansion-time checks: the generated size and multiply counts.
+//! Expansion-time checks: multiply counts of the generated products and the size of
+//! the generated code (printed with `--nocapture`; the README quotes them).
 
 use crate::{expand, model, parse};
 
-fn expand_str(src: &str) -> (String, expand::Stats) {
+fn expand_str(src: &str) -> (model::Model, String, expand::Stats) {
     let parsed: parse::Input = syn::parse_str(src).expect("parses");
     let m = model::Model::new(parsed).expect("valid");
-    expand::Expander::new(&m).expand()
+    let (code, stats) = expand::Expander::new(&m).expand();
+    (m, code, stats)
+}
+
+/// The `ga::algebra! { … }` body of a source file (the first invocation).
+fn declaration(path: &str) -> String {
+    let text = std::fs::read_to_string(path).expect("declaration file");
+    let start =
+        text.find("ga::algebra! {").expect("an algebra! invocation") + "ga::algebra! {".len();
+    let mut depth = 1;
+    for (i, c) in text[start..].char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return text[start..start + i].to_string();
+                }
+            }
+            _ => {}
+        }
+    }
+    panic!("unbalanced braces in {path}");
+}
+
+/// Lines of the expansion after rustfmt (`None` if rustfmt is not installed).
+fn formatted_lines(code: &str, name: &str) -> Option<usize> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/expanded");
+    std::fs::create_dir_all(&dir).ok()?;
+    let file = dir.join(format!("{name}.rs"));
+    std::fs::write(&file, code).ok()?;
+    let status = std::process::Command::new("rustfmt")
+        .arg("--edition=2021")
+        .arg(&file)
+        .status()
+        .ok()?;
+    if !status.success() {
+        return None;
+    }
+    let text = std::fs::read_to_string(&file).ok()?;
+    Some(text.lines().filter(|l| !l.trim().is_empty()).count())
 }
 
 #[test]
-fn pga_expands() {
-    let (code, stats) = expand_str(
+fn pga_motor_product_is_48_multiplies() {
+    let (_, code, stats) = expand_str(
         "pub mod pga { basis = [e0 = 0, e1 = 1, e2 = 1, e3 = 1];
            types { Scalar = [1]; Vector = [e0, e1, e2, e3]; #[versor] Motor = [1, e01, e02, e03, e12, e31, e23, e0123]; } }",
     );
@@ -19,4 +60,56 @@ fn pga_expands() {
         stats.multiplies["Motor geometric Motor"], 48,
         "PGA motor product"
     );
+}
+
+#[test]
+fn conformal_algebra_counts_and_size() {
+    let null = declaration(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../cga-robotics/src/cga/mod.rs"
+    ));
+    let ortho = declaration(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../cga-robotics/src/cga/orthonormal.rs"
+    ));
+    let t = std::time::Instant::now();
+    let (m, code, stats) = expand_str(&null);
+    let expand_time = t.elapsed();
+    let (_, ocode, ostats) = expand_str(&ortho);
+    let mm = stats.multiplies["Motor geometric Motor"];
+    let omm = ostats.multiplies["Motor geometric Motor"];
+    assert_eq!(
+        mm, 48,
+        "null-basis motor∘motor is the dual-quaternion product"
+    );
+    let lines = formatted_lines(&code, "cga_null");
+    let olines = formatted_lines(&ocode, "cga_orthonormal");
+    eprintln!(
+        "null basis: {} types, expansion {:.0} ms, {} bytes, {:?} formatted lines",
+        m.types.len(),
+        expand_time.as_secs_f64() * 1e3,
+        code.len(),
+        lines
+    );
+    eprintln!(
+        "orthonormal basis: {} bytes, {:?} formatted lines",
+        ocode.len(),
+        olines
+    );
+    for key in [
+        "Motor geometric Motor",
+        "Motor apply Point",
+        "Motor apply Line",
+        "Rotor geometric Rotor",
+        "Point outer Point",
+        "Line commutator Line",
+    ] {
+        eprintln!("  {key}: {} multiplies (null)", stats.multiplies[key]);
+    }
+    eprintln!("  Motor geometric Motor: {omm} multiplies (orthonormal)");
+    eprintln!(
+        "  Motor apply Vector: {} multiplies (orthonormal)",
+        ostats.multiplies["Motor apply Vector"]
+    );
+    assert!(omm > mm, "the orthonormal motor has more components");
 }

@@ -64,9 +64,9 @@ ga::algebra! {
             /// A rigid motion (motor) `T R`: eight components.
             #[versor] Motor = [1, e12, e13, e23, e1i, e2i, e3i, e123i];
             /// The general even versor (conformal transformations: dilations, inversions in pairs…).
-            #[versor] EvenVersor = [1, eo1, eo2, eo3, eoi, e12, e13, e23, e1i, e2i, e3i, eo123, eo12i, eo13i, eo23i, e123i];
+            EvenVersor = [1, eo1, eo2, eo3, eoi, e12, e13, e23, e1i, e2i, e3i, eo123, eo12i, eo13i, eo23i, e123i];
             /// The general odd versor (a reflection composed with an even versor).
-            #[versor] OddVersor = [eo, e1, e2, e3, ei, eo12, eo13, eo23, eo1i, eo2i, eo3i, e123, e12i, e13i, e23i, eo123i];
+            OddVersor = [eo, e1, e2, e3, ei, eo12, eo13, eo23, eo1i, eo2i, eo3i, e123, e12i, e13i, e23i, eo123i];
         }
     }
 }
