@@ -3,6 +3,15 @@
 
 pub mod cga;
 pub mod chain;
+pub mod coriolis;
+pub mod crba;
+pub mod eval;
+pub mod forward_dynamics;
+pub mod forward_kinematics;
+pub mod gravity;
+pub mod jacobian;
+pub mod model;
 pub mod plot;
 pub mod record;
+pub mod rnea;
 pub mod urdf;

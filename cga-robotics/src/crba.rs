@@ -1,0 +1,81 @@
+//! The joint-space mass matrix `M(q)` (the paper's eqs. 13–16), by the composite rigid body
+//! algorithm on the motor-transported axes.
+//!
+//! The paper writes `M = Vᵀ m V + M_I` with `V_ij = x'_cm,i · L'_j` (`j ≤ i`). The entries of
+//! `V` are conformal vectors, so `Vᵀ m V` must be read with inner products of their Euclidean
+//! parts (the com velocities): `Vᵀ m V = Σ_i m_i J_viᵀ J_vi` exactly. The paper's rotational
+//! term `M_I = δ I` is only right when all axes are parallel; the full term is
+//! `Σ_i J_ωiᵀ (R_i I_i R_iᵀ) J_ωi`, the inertia acting on the motor-transported axes. So
+//!
+//! `M(q) = Σ_i m_i J_viᵀ J_vi + J_ωiᵀ (R_i I_i R_iᵀ) J_ωi`,
+//!
+//! which [`mass_matrix_paper_form`] evaluates literally (O(n³)). [`crba`] computes the same
+//! matrix in O(n²): with each body's spatial inertia about the world origin `𝕀_i` (mass,
+//! first moment `m_i c'_i`, rotational inertia `R_i I_i R_iᵀ + m_i(|c'_i|² 1 − c'_i c'_iᵀ)`)
+//! acting on a screw bivector through its Plücker coordinates, and the composite inertias
+//! `𝕀^c_i = Σ_{k≥i} 𝕀_k` (a plain sum: everything is in world axes), `M_ij = S'_j · 𝕀^c_i S'_i`
+//! for `j ≤ i`, the power pairing of an axis with the momentum wrench of another.
+
+use crate::cga::Point;
+use crate::forward_kinematics::forward_kinematics;
+use crate::model::{rotation_matrix, Data, Model, SpatialInertia};
+use nalgebra::{DMatrix, Vector3};
+
+/// The mass matrix from the kinematics already in `data` (after
+/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)), O(n²).
+pub fn crba_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
+    data.ensure_inertias(model);
+    let n = model.nq();
+    let mut comp = SpatialInertia::default();
+    for i in (0..n).rev() {
+        comp = comp.add(&data.inertias[i]);
+        data.composite[i] = comp;
+        let f = comp.apply(&data.axes[i]);
+        for j in 0..i {
+            let mij = f.pair(&data.axes[j]);
+            data.mass_matrix[(i, j)] = mij;
+            data.mass_matrix[(j, i)] = mij;
+        }
+        data.mass_matrix[(i, i)] = f.pair(&data.axes[i]);
+    }
+    &data.mass_matrix
+}
+
+/// Forward kinematics then [`crba_from_kinematics`]: the mass matrix `M(q)`.
+///
+/// # Panics
+///
+/// If `q.len() != model.nq()`.
+pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
+    forward_kinematics(model, data, q);
+    crba_from_kinematics(model, data)
+}
+
+/// The mass matrix as the corrected paper formula reads it,
+/// `Σ_i m_i J_viᵀ J_vi + J_ωiᵀ (R_i I_i R_iᵀ) J_ωi` with `J_vi` column `j ≤ i` the Euclidean
+/// part of `x'_cm,i · S'_j` and `J_ωi` column `j` the direction of `S'_j`, from the kinematics
+/// in `data`, written into `out` (n×n). O(n³); a cross-check of [`crba`].
+///
+/// # Panics
+///
+/// If `out` is not n×n.
+pub fn mass_matrix_paper_form(model: &Model, data: &Data, out: &mut DMatrix<f64>) {
+    let n = model.nq();
+    assert_eq!(out.shape(), (n, n), "out must be {n}×{n}");
+    out.fill(0.0);
+    for i in 0..n {
+        let x = data.coms[i];
+        let m = model.masses()[i];
+        let r = rotation_matrix(&data.placements[i]);
+        let iw = r * model.inertias()[i] * r.transpose();
+        for j in 0..=i {
+            let vj = Point::from(x | data.axes[j]).euclidean_part();
+            let wj = data.axes[j].direction();
+            for k in 0..=i {
+                let vk: Vector3<f64> = Point::from(x | data.axes[k]).euclidean_part();
+                let wk = data.axes[k].direction();
+                out[(j, k)] += m * vj.dot(&vk) + wj.dot(&(iw * wk));
+            }
+        }
+    }
+}

@@ -1,0 +1,120 @@
+//! Forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` (the paper's eq. 13 solved for
+//! `q̈`, the plant the controller drives).
+//!
+//! One forward-kinematics pass is shared by the mass matrix ([`crate::crba`], O(n²)) and the
+//! nonlinear effects `C q̇ + g` ([`crate::rnea`] with `q̈ = 0`, O(n)); `M` is factored
+//! `M = L Lᵀ` in place in the workspace (no allocation) and the system solved by
+//! substitution. The paper's `f = −M⁻¹(C x3 + g)` is the same with `τ = 0`.
+
+use crate::crba::crba_from_kinematics;
+use crate::forward_kinematics::forward_kinematics;
+use crate::model::{check_len, Data, Model};
+use crate::rnea::rnea_pass;
+use nalgebra::{DMatrix, DVector};
+
+/// Why forward dynamics failed.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// The mass matrix is not (numerically) positive definite, e.g. a joint moves no mass.
+    #[error(
+        "the mass matrix is singular or not positive definite: Cholesky pivot {pivot:e} at \
+         joint {joint} (a joint that moves no mass or inertia?)"
+    )]
+    SingularMassMatrix {
+        /// The joint (0-based) where the factorisation broke down.
+        joint: usize,
+        /// The pivot found there.
+        pivot: f64,
+    },
+}
+
+/// Factors the symmetric matrix `a` as `L Lᵀ` into the lower triangle of `l` (in place, no
+/// allocation).
+pub(crate) fn cholesky_in_place(
+    a: &DMatrix<f64>,
+    l: &mut DMatrix<f64>,
+) -> Result<(), DynamicsError> {
+    let n = a.nrows();
+    l.copy_from(a);
+    for j in 0..n {
+        let mut d = l[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        if !(d > f64::EPSILON * a[(j, j)].abs()) || !d.is_finite() {
+            return Err(DynamicsError::SingularMassMatrix { joint: j, pivot: d });
+        }
+        let djj = d.sqrt();
+        l[(j, j)] = djj;
+        for i in (j + 1)..n {
+            let mut s = l[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / djj;
+        }
+    }
+    Ok(())
+}
+
+/// Solves `L Lᵀ x = b` in place in `b`.
+pub(crate) fn cholesky_solve_in_place(l: &DMatrix<f64>, b: &mut DVector<f64>) {
+    let n = l.nrows();
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= l[(k, i)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+}
+
+/// Forward dynamics from the kinematics already in `data` (after
+/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)): the joint
+/// accelerations `q̈` for rates `qd` and torques `tau`. Also leaves `M` in
+/// [`Data::mass_matrix`] and its Cholesky factor in [`Data::mass_matrix_cholesky`].
+///
+/// # Panics
+///
+/// If `qd` or `tau` does not have `model.nq()` entries.
+pub fn forward_dynamics_from_kinematics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    let n = model.nq();
+    check_len("qd", qd, n);
+    check_len("tau", tau, n);
+    crba_from_kinematics(model, data);
+    rnea_pass(model, data, Some(qd), None, true);
+    for i in 0..n {
+        data.qdd[i] = tau[i] - data.rhs[i];
+    }
+    cholesky_in_place(&data.mass_matrix, &mut data.cholesky)?;
+    cholesky_solve_in_place(&data.cholesky, &mut data.qdd);
+    Ok(&data.qdd)
+}
+
+/// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` (forward kinematics included).
+///
+/// # Panics
+///
+/// If `q`, `qd` or `tau` does not have `model.nq()` entries.
+pub fn forward_dynamics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    forward_kinematics(model, data, q);
+    forward_dynamics_from_kinematics(model, data, qd, tau)
+}

@@ -1,0 +1,42 @@
+//! Generalised gravity `g(q)` (the paper's `Vᵀ m a`, eq. 17), O(n).
+//!
+//! `g_j = Σ_{i≥j} m_i (x'_cm,i · S'_j) · a` with `a = −g` (the acceleration that cancels
+//! gravity): the torque needed to hold the arm still, Pinocchio's sign. The paper's `V` has
+//! conformal-vector entries, so the product is read with the Euclidean inner product of
+//! their Euclidean parts (the com velocities per unit rate). By linearity of the inner
+//! product the sum over bodies is one product with the **mass point**
+//! `W_j = Σ_{i≥j} m_i X'_cm,i` (a weighted sum of conformal points, accumulated from the tool
+//! backwards): `g_j = E(W_j · S'_j) · a`, `E` the Euclidean part, which is
+//! `m^c_j v_j + ω_j × h^c_j` for the axis' Plücker coordinates `(ω_j, v_j)`, the composite
+//! mass `m^c_j` and first moment `h^c_j`.
+
+use crate::cga::Point;
+use crate::forward_kinematics::forward_kinematics;
+use crate::model::{Data, Model};
+use nalgebra::DVector;
+
+/// Generalised gravity from the kinematics already in `data` (after
+/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)).
+pub fn gravity_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DVector<f64> {
+    let n = model.nq();
+    let a = -model.gravity();
+    let masses = model.masses();
+    let mut w = Point::zero();
+    for j in (0..n).rev() {
+        w = w + data.coms[j] * masses[j];
+        let v = Point::from(w | data.axes[j]);
+        data.gravity_torques[j] = v.e1 * a.x + v.e2 * a.y + v.e3 * a.z;
+    }
+    &data.gravity_torques
+}
+
+/// Generalised gravity `g(q)`: the joint torques (forces) that hold the arm at `q`
+/// (forward kinematics included).
+///
+/// # Panics
+///
+/// If `q.len() != model.nq()`.
+pub fn generalized_gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DVector<f64> {
+    forward_kinematics(model, data, q);
+    gravity_from_kinematics(model, data)
+}

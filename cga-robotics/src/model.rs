@@ -1,0 +1,652 @@
+//! The kinematic and dynamic model of a serial arm in conformal geometric algebra, and the
+//! reusable workspace the algorithms write into.
+//!
+//! A [`Model`] is built once from a [`Chain`] (the world-frame description at `q = 0`):
+//!
+//! * every joint becomes a **screw axis** `S_j`, a bivector of [`Line`] type: for a revolute
+//!   joint the unit line `S_j = n Ie − ei (a × n)` through its axis point `a` with direction
+//!   `n` (the paper's eq. 27, `L_j = B_j + ei (x_j ⌋ B_j)`); for a prismatic joint the line at
+//!   infinity `S_j = n ∧ ei`. The joint's motor is then `M_j = exp(−q_j S_j / 2)` in both cases
+//!   (eq. 10): `cos(q/2) − sin(q/2) S_j` for a revolute joint, the translator
+//!   `1 − ½ q n ei` for a prismatic one. (The paper writes the translator `exp(−d n e∞)`,
+//!   without the ½; that would translate by `2d`.)
+//! * every body keeps its mass, its centre of mass as a conformal point `X_cm = up(c)` and its
+//!   inertia tensor about the centre of mass in world axes at `q = 0`;
+//! * the tool gives the end-effector point `X_p` and the orientation line `L_p`, the line
+//!   through `x_p` along the tool's z axis;
+//! * gravity is a Euclidean vector (m/s²).
+//!
+//! The coefficients of a screw bivector are its Plücker coordinates: for
+//! `S = (e12, e13, e23, e1i, e2i, e3i)` the angular part is `ω = (e23, −e13, e12)` (the
+//! direction, [`Line::direction`]) and the linear part `v = (e1i, e2i, e3i)` (the moment,
+//! [`Line::moment`]) is the velocity of the body point at the origin. The dynamics algorithms
+//! use these coordinates as spatial motion vectors in the world frame.
+//!
+//! A [`Data`] holds every per-call buffer (motors, partial products, transported axes,
+//! Jacobians, mass matrix, the Cholesky factor, …), allocated once by [`Data::new`]; none of
+//! the algorithms allocates.
+//!
+//! # Example
+//!
+//! ```
+//! use cga_robotics::model::{Data, Model};
+//! use cga_robotics::{crba, forward_kinematics, jacobian};
+//!
+//! let model = Model::paper_arm(); // gravity (0, −9.81, 0) m/s²
+//! let mut data = Data::new(&model);
+//! let q = [0.1, 1.2, 0.3, 1.4, 0.5];
+//!
+//! forward_kinematics::forward_kinematics(&model, &mut data, &q);
+//! let x = data.tool_position(); // metres, world frame
+//! let z = data.tool_z_axis(); // unit direction of the orientation line L'_p
+//! assert!((z.norm() - 1.0).abs() < 1e-12);
+//!
+//! // reuse the kinematics just computed: no second forward pass
+//! jacobian::jacobians_from_kinematics(&model, &mut data);
+//! assert_eq!(data.jacobian().shape(), (6, 5));
+//! let m = crba::crba_from_kinematics(&model, &mut data);
+//! assert!((m - m.transpose()).amax() < 1e-15);
+//! # let _ = x;
+//! ```
+
+use crate::cga::{up, Line, Motor, Point};
+use crate::chain::{Chain, ChainError, JointKind};
+use crate::urdf::UrdfError;
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Point3, Vector3};
+use std::path::Path;
+
+/// Standard gravity, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// Why a [`Model`] could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// The chain is invalid.
+    #[error("invalid chain: {0}")]
+    Chain(#[from] ChainError),
+    /// The URDF could not be imported.
+    #[error(transparent)]
+    Urdf(#[from] UrdfError),
+    /// The gravity vector is not finite.
+    #[error("gravity must be finite, got {0:?}")]
+    NonFiniteGravity([f64; 3]),
+}
+
+/// The conformal model of a serial arm: joint screw axes, bodies and tool at `q = 0`, and
+/// gravity. See the [module documentation](self).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    name: String,
+    joint_names: Vec<String>,
+    kinds: Vec<JointKind>,
+    axes: Vec<Line>,
+    joint_origins: Vec<Point>,
+    joint_frames: Vec<Motor>,
+    limits: Vec<(f64, f64)>,
+    masses: Vec<f64>,
+    coms: Vec<Point>,
+    inertias: Vec<Matrix3<f64>>,
+    tool_name: String,
+    tool_frame: Motor,
+    tool_point: Point,
+    tool_line: Line,
+    gravity: Vector3<f64>,
+}
+
+impl Model {
+    /// The model of a chain, with gravity `gravity` (m/s², world frame; e.g. `(0, 0, −9.81)`
+    /// for a z-up URDF). The chain is validated first.
+    pub fn from_chain(chain: &Chain, gravity: Vector3<f64>) -> Result<Model, ModelError> {
+        chain.validate()?;
+        if !gravity.iter().all(|g| g.is_finite()) {
+            return Err(ModelError::NonFiniteGravity([
+                gravity.x, gravity.y, gravity.z,
+            ]));
+        }
+        let axes = chain
+            .joints
+            .iter()
+            .map(|j| match j.kind {
+                JointKind::Revolute => Line::from_point_direction(&j.point, &j.direction),
+                JointKind::Prismatic => {
+                    Line::new(0.0, 0.0, 0.0, j.direction.x, j.direction.y, j.direction.z)
+                }
+            })
+            .collect();
+        let tool_point = chain.tool.point();
+        Ok(Model {
+            name: chain.name.clone(),
+            joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
+            kinds: chain.joints.iter().map(|j| j.kind).collect(),
+            axes,
+            joint_origins: chain
+                .joints
+                .iter()
+                .map(|j| up(&Point3::from(j.frame.translation.vector)))
+                .collect(),
+            joint_frames: chain
+                .joints
+                .iter()
+                .map(|j| Motor::from_isometry(&j.frame))
+                .collect(),
+            limits: chain.position_limits(),
+            masses: chain.bodies.iter().map(|b| b.mass).collect(),
+            coms: chain.bodies.iter().map(|b| up(&b.com)).collect(),
+            inertias: chain.bodies.iter().map(|b| b.inertia).collect(),
+            tool_name: chain.tool.name.clone(),
+            tool_frame: Motor::from_isometry(&chain.tool.pose),
+            tool_point: up(&tool_point),
+            tool_line: Line::from_point_direction(&tool_point, &chain.tool.z_axis()),
+            gravity,
+        })
+    }
+
+    /// The paper's 5-DOF arm ([`Chain::paper_arm`]) with gravity `(0, −9.81, 0)` m/s²
+    /// (e2 points up).
+    pub fn paper_arm() -> Model {
+        Model::from_chain(
+            &Chain::paper_arm(),
+            Vector3::new(0.0, -STANDARD_GRAVITY, 0.0),
+        )
+        .expect("the built-in paper arm is a valid chain")
+    }
+
+    /// The model of the chain from the root of a URDF file to `tool_link`, with gravity
+    /// `gravity` (m/s², world frame).
+    pub fn from_urdf_file(
+        path: impl AsRef<Path>,
+        tool_link: &str,
+        gravity: Vector3<f64>,
+    ) -> Result<Model, ModelError> {
+        Model::from_chain(&Chain::from_urdf_file(path, tool_link)?, gravity)
+    }
+
+    /// The number of joints (degrees of freedom).
+    #[inline]
+    pub fn nq(&self) -> usize {
+        self.axes.len()
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The joint names, base to tool.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// Revolute or prismatic, per joint.
+    pub fn joint_kinds(&self) -> &[JointKind] {
+        &self.kinds
+    }
+
+    /// The screw axes `S_j` at `q = 0`: unit lines for revolute joints (eq. 27), `n ∧ ei`
+    /// for prismatic ones.
+    pub fn axes(&self) -> &[Line] {
+        &self.axes
+    }
+
+    /// The joint frame origins at `q = 0` (conformal points): the child link frames' origins.
+    pub fn joint_origins(&self) -> &[Point] {
+        &self.joint_origins
+    }
+
+    /// The child link frames at `q = 0` as motors.
+    pub fn joint_frames(&self) -> &[Motor] {
+        &self.joint_frames
+    }
+
+    /// The position limits `(lower, upper)` per joint, `(−∞, ∞)` when unlimited.
+    pub fn position_limits(&self) -> &[(f64, f64)] {
+        &self.limits
+    }
+
+    /// The body masses (kg).
+    pub fn masses(&self) -> &[f64] {
+        &self.masses
+    }
+
+    /// The centres of mass at `q = 0` as conformal points.
+    pub fn coms(&self) -> &[Point] {
+        &self.coms
+    }
+
+    /// The inertia tensors about the centres of mass, world axes at `q = 0` (kg·m²).
+    pub fn inertias(&self) -> &[Matrix3<f64>] {
+        &self.inertias
+    }
+
+    /// The tool frame's name.
+    pub fn tool_name(&self) -> &str {
+        &self.tool_name
+    }
+
+    /// The tool frame at `q = 0` as a motor.
+    pub fn tool_frame(&self) -> Motor {
+        self.tool_frame
+    }
+
+    /// The end-effector point `X_p` at `q = 0`.
+    pub fn tool_point(&self) -> Point {
+        self.tool_point
+    }
+
+    /// The orientation line `L_p` at `q = 0`: through `x_p` along the tool z axis.
+    pub fn tool_line(&self) -> Line {
+        self.tool_line
+    }
+
+    /// Gravity (m/s², world frame).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// Replaces gravity (m/s², world frame).
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) {
+        self.gravity = gravity;
+    }
+
+    /// A fresh workspace for this model (same as [`Data::new`]).
+    pub fn data(&self) -> Data {
+        Data::new(self)
+    }
+}
+
+/// A spatial force (wrench) in the world frame: the moment about the origin and the force.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Wrench {
+    pub(crate) moment: Vector3<f64>,
+    pub(crate) force: Vector3<f64>,
+}
+
+impl Wrench {
+    #[inline]
+    pub(crate) fn add(self, o: Wrench) -> Wrench {
+        Wrench {
+            moment: self.moment + o.moment,
+            force: self.force + o.force,
+        }
+    }
+
+    /// The power pairing `S · F = ω · n + v · f` with a screw bivector.
+    #[inline]
+    pub(crate) fn pair(&self, s: &Line) -> f64 {
+        let w = s.direction();
+        w.dot(&self.moment) + s.e1i * self.force.x + s.e2i * self.force.y + s.e3i * self.force.z
+    }
+}
+
+/// A rigid body's spatial inertia about the world origin in world axes: mass `m`, first
+/// moment `h = m c`, rotational inertia about the origin `I_O = R I_c Rᵀ + m(|c|² 1 − c cᵀ)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SpatialInertia {
+    pub(crate) mass: f64,
+    pub(crate) h: Vector3<f64>,
+    pub(crate) i_o: Matrix3<f64>,
+}
+
+impl Default for SpatialInertia {
+    fn default() -> Self {
+        SpatialInertia {
+            mass: 0.0,
+            h: Vector3::zeros(),
+            i_o: Matrix3::zeros(),
+        }
+    }
+}
+
+impl SpatialInertia {
+    #[inline]
+    pub(crate) fn add(&self, o: &SpatialInertia) -> SpatialInertia {
+        SpatialInertia {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            i_o: self.i_o + o.i_o,
+        }
+    }
+
+    /// The momentum wrench `𝕀 V` of a twist `V` (a screw bivector): `n = I_O ω + h × v`,
+    /// `f = m v − h × ω`.
+    #[inline]
+    pub(crate) fn apply(&self, s: &Line) -> Wrench {
+        let w = s.direction();
+        let v = s.moment();
+        Wrench {
+            moment: self.i_o * w + self.h.cross(&v),
+            force: v * self.mass - self.h.cross(&w),
+        }
+    }
+
+    /// The 6×6 matrix in `(ω, v)` / `(n, f)` order.
+    pub(crate) fn matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        let hx = self.h.cross_matrix();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i_o);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * self.mass));
+        m
+    }
+}
+
+/// The rotation matrix of a normalised motor's rotor part.
+#[inline]
+pub(crate) fn rotation_matrix(m: &Motor) -> Matrix3<f64> {
+    // quaternion w = s, (i, j, k) = (−e23, e13, −e12)
+    let (w, x, y, z) = (m.scalar, -m.e23, m.e13, -m.e12);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    let (xy, xz, yz) = (x * y, x * z, y * z);
+    let (wx, wy, wz) = (w * x, w * y, w * z);
+    Matrix3::new(
+        1.0 - 2.0 * (yy + zz),
+        2.0 * (xy - wz),
+        2.0 * (xz + wy),
+        2.0 * (xy + wz),
+        1.0 - 2.0 * (xx + zz),
+        2.0 * (yz - wx),
+        2.0 * (xz - wy),
+        2.0 * (yz + wx),
+        1.0 - 2.0 * (xx + yy),
+    )
+}
+
+/// The reusable workspace of the algorithms: every buffer sized once for one [`Model`].
+///
+/// Each algorithm fills some of these and returns a reference to its main output; the
+/// accessors read the latest values. Which call fills what:
+///
+/// * [`forward_kinematics`](crate::forward_kinematics::forward_kinematics): joint motors,
+///   placements, world axes, centres of mass, tool point, line and frame;
+/// * [`jacobians_from_kinematics`](crate::jacobian::jacobians_from_kinematics): the paper's
+///   point and line Jacobians, the geometric, z-axis and position Jacobians;
+/// * [`jacobian_time_derivatives`](crate::jacobian::jacobian_time_derivatives): body
+///   velocities, axis rates and the J̇ matrices;
+/// * [`crba`](crate::crba::crba): the mass matrix; [`rnea`](crate::rnea::rnea): `τ`;
+///   [`generalized_gravity`](crate::gravity::generalized_gravity): `g`;
+///   [`coriolis_matrix`](crate::coriolis::coriolis_matrix) and
+///   [`coriolis_times_qd`](crate::coriolis::coriolis_times_qd): `C`, `C q̇`;
+///   [`forward_dynamics`](crate::forward_dynamics::forward_dynamics): `q̈` (and the
+///   Cholesky factor of `M`).
+#[derive(Debug, Clone)]
+pub struct Data {
+    pub(crate) nq: usize,
+    // forward kinematics
+    pub(crate) joint_motors: Vec<Motor>,
+    pub(crate) placements: Vec<Motor>,
+    pub(crate) axes: Vec<Line>,
+    pub(crate) coms: Vec<Point>,
+    pub(crate) tool_motor: Motor,
+    pub(crate) tool_point: Point,
+    pub(crate) tool_line: Line,
+    /// Incremented by every forward-kinematics pass; caches compare against it.
+    pub(crate) fk_generation: u64,
+    // jacobians
+    pub(crate) point_jacobian: Vec<Point>,
+    pub(crate) line_jacobian: Vec<Line>,
+    pub(crate) jacobian: DMatrix<f64>,
+    pub(crate) jacobian_z: DMatrix<f64>,
+    pub(crate) pose_jacobian: DMatrix<f64>,
+    // velocity level
+    pub(crate) velocities: Vec<Line>,
+    pub(crate) axes_dot: Vec<Line>,
+    pub(crate) point_jacobian_dot: Vec<Point>,
+    pub(crate) line_jacobian_dot: Vec<Line>,
+    pub(crate) jacobian_dot: DMatrix<f64>,
+    pub(crate) jacobian_z_dot: DMatrix<f64>,
+    pub(crate) pose_jacobian_dot: DMatrix<f64>,
+    // dynamics
+    pub(crate) inertias: Vec<SpatialInertia>,
+    pub(crate) inertia_generation: u64,
+    pub(crate) composite: Vec<SpatialInertia>,
+    pub(crate) wrenches: Vec<Wrench>,
+    pub(crate) mass_matrix: DMatrix<f64>,
+    pub(crate) tau: DVector<f64>,
+    pub(crate) gravity_torques: DVector<f64>,
+    pub(crate) coriolis_qd: DVector<f64>,
+    pub(crate) coriolis: DMatrix<f64>,
+    pub(crate) qdd: DVector<f64>,
+    pub(crate) cholesky: DMatrix<f64>,
+    pub(crate) rhs: DVector<f64>,
+}
+
+impl Data {
+    /// A workspace for `model`, every buffer allocated here once.
+    pub fn new(model: &Model) -> Data {
+        let n = model.nq();
+        let zero_line = Line::zero();
+        Data {
+            nq: n,
+            joint_motors: vec![Motor::one(); n],
+            placements: vec![Motor::one(); n],
+            axes: model.axes.clone(),
+            coms: model.coms.clone(),
+            tool_motor: model.tool_frame,
+            tool_point: model.tool_point,
+            tool_line: model.tool_line,
+            fk_generation: 0,
+            point_jacobian: vec![Point::zero(); n],
+            line_jacobian: vec![zero_line; n],
+            jacobian: DMatrix::zeros(6, n),
+            jacobian_z: DMatrix::zeros(3, n),
+            pose_jacobian: DMatrix::zeros(6, n),
+            velocities: vec![zero_line; n],
+            axes_dot: vec![zero_line; n],
+            point_jacobian_dot: vec![Point::zero(); n],
+            line_jacobian_dot: vec![zero_line; n],
+            jacobian_dot: DMatrix::zeros(6, n),
+            jacobian_z_dot: DMatrix::zeros(3, n),
+            pose_jacobian_dot: DMatrix::zeros(6, n),
+            inertias: vec![SpatialInertia::default(); n],
+            inertia_generation: u64::MAX,
+            composite: vec![SpatialInertia::default(); n],
+            wrenches: vec![Wrench::default(); n],
+            mass_matrix: DMatrix::zeros(n, n),
+            tau: DVector::zeros(n),
+            gravity_torques: DVector::zeros(n),
+            coriolis_qd: DVector::zeros(n),
+            coriolis: DMatrix::zeros(n, n),
+            qdd: DVector::zeros(n),
+            cholesky: DMatrix::zeros(n, n),
+            rhs: DVector::zeros(n),
+        }
+    }
+
+    /// The number of joints this workspace is sized for.
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// The joint motors `M_j = exp(−q_j S_j / 2)` of the last forward kinematics.
+    pub fn joint_motors(&self) -> &[Motor] {
+        &self.joint_motors
+    }
+
+    /// The partial products `M_1 ⋯ M_i`: the rigid motion of body `i` from `q = 0`.
+    pub fn placements(&self) -> &[Motor] {
+        &self.placements
+    }
+
+    /// The screw axes in the current pose, `S'_j = (M_1⋯M_{j−1}) S_j (M_1⋯M_{j−1})~` (eq. 12).
+    pub fn axes(&self) -> &[Line] {
+        &self.axes
+    }
+
+    /// The centres of mass in the current pose (conformal points).
+    pub fn coms(&self) -> &[Point] {
+        &self.coms
+    }
+
+    /// The centre of mass of body `i` in the current pose (m).
+    pub fn com(&self, i: usize) -> Point3<f64> {
+        let c = self.coms[i];
+        Point3::new(c.e1, c.e2, c.e3)
+    }
+
+    /// The frame of body `i`'s link in the current pose: `(M_1⋯M_i) F_i`, `F_i` the link frame
+    /// at `q = 0`.
+    pub fn link_frame(&self, model: &Model, i: usize) -> Motor {
+        self.placements[i] * model.joint_frames[i]
+    }
+
+    /// The tool frame in the current pose, `(M_1⋯M_n) F_tool`.
+    pub fn tool_frame(&self) -> Motor {
+        self.tool_motor
+    }
+
+    /// The end-effector point `X'_p` (conformal).
+    pub fn tool_point(&self) -> Point {
+        self.tool_point
+    }
+
+    /// The end-effector position (m, world).
+    pub fn tool_position(&self) -> Vector3<f64> {
+        Vector3::new(self.tool_point.e1, self.tool_point.e2, self.tool_point.e3)
+    }
+
+    /// The orientation line `L'_p` in the current pose.
+    pub fn tool_line(&self) -> Line {
+        self.tool_line
+    }
+
+    /// The unit direction of the orientation line: the tool z axis (world).
+    pub fn tool_z_axis(&self) -> Vector3<f64> {
+        self.tool_line.direction()
+    }
+
+    /// The paper's point Jacobian columns `X'_p · S'_j` (eq. 11), conformal vectors
+    /// `ẋ + (x · ẋ) ei` per unit joint rate.
+    pub fn point_jacobian(&self) -> &[Point] {
+        &self.point_jacobian
+    }
+
+    /// The paper's line Jacobian columns `½(L'_p S'_j − S'_j L'_p)` (eq. 12): `∂L'_p/∂q_j`.
+    pub fn line_jacobian(&self) -> &[Line] {
+        &self.line_jacobian
+    }
+
+    /// The geometric Jacobian (6×n): rows 0–2 the tool point's linear velocity, rows 3–5 the
+    /// angular velocity, world axes (Pinocchio's `LOCAL_WORLD_ALIGNED`).
+    pub fn jacobian(&self) -> &DMatrix<f64> {
+        &self.jacobian
+    }
+
+    /// The Jacobian of the tool z axis, `∂z/∂q` (3×n).
+    pub fn jacobian_z_axis(&self) -> &DMatrix<f64> {
+        &self.jacobian_z
+    }
+
+    /// The pose Jacobian `[s J_position; J_z]` (6×n) of the last
+    /// [`pose_jacobian`](crate::jacobian::pose_jacobian) call (`s` its position scale).
+    pub fn pose_jacobian(&self) -> &DMatrix<f64> {
+        &self.pose_jacobian
+    }
+
+    /// The body twists `V_i = Σ_{j≤i} q̇_j S'_j` (screw bivectors) of the last velocity pass.
+    pub fn velocities(&self) -> &[Line] {
+        &self.velocities
+    }
+
+    /// The axis rates `Ṡ'_j` of the last velocity pass.
+    pub fn axes_dot(&self) -> &[Line] {
+        &self.axes_dot
+    }
+
+    /// The time derivatives of the paper's point Jacobian columns.
+    pub fn point_jacobian_dot(&self) -> &[Point] {
+        &self.point_jacobian_dot
+    }
+
+    /// The time derivatives of the paper's line Jacobian columns.
+    pub fn line_jacobian_dot(&self) -> &[Line] {
+        &self.line_jacobian_dot
+    }
+
+    /// `J̇` of the geometric Jacobian (6×n).
+    pub fn jacobian_dot(&self) -> &DMatrix<f64> {
+        &self.jacobian_dot
+    }
+
+    /// `J̇` of the z-axis Jacobian (3×n).
+    pub fn jacobian_z_axis_dot(&self) -> &DMatrix<f64> {
+        &self.jacobian_z_dot
+    }
+
+    /// `J̇` of the pose Jacobian (6×n) of the last
+    /// [`pose_jacobian_dot`](crate::jacobian::pose_jacobian_dot) call.
+    pub fn pose_jacobian_dot(&self) -> &DMatrix<f64> {
+        &self.pose_jacobian_dot
+    }
+
+    /// The joint-space mass matrix of the last [`crba`](crate::crba::crba).
+    pub fn mass_matrix(&self) -> &DMatrix<f64> {
+        &self.mass_matrix
+    }
+
+    /// The torques of the last [`rnea`](crate::rnea::rnea).
+    pub fn tau(&self) -> &DVector<f64> {
+        &self.tau
+    }
+
+    /// The generalised gravity `g(q)` of the last
+    /// [`generalized_gravity`](crate::gravity::generalized_gravity).
+    pub fn gravity_torques(&self) -> &DVector<f64> {
+        &self.gravity_torques
+    }
+
+    /// `C(q, q̇) q̇` of the last [`coriolis_times_qd`](crate::coriolis::coriolis_times_qd)
+    /// or [`forward_dynamics`](crate::forward_dynamics::forward_dynamics).
+    pub fn coriolis_times_qd(&self) -> &DVector<f64> {
+        &self.coriolis_qd
+    }
+
+    /// `C(q, q̇)` of the last [`coriolis_matrix`](crate::coriolis::coriolis_matrix).
+    pub fn coriolis_matrix(&self) -> &DMatrix<f64> {
+        &self.coriolis
+    }
+
+    /// `q̈` of the last [`forward_dynamics`](crate::forward_dynamics::forward_dynamics).
+    pub fn qdd(&self) -> &DVector<f64> {
+        &self.qdd
+    }
+
+    /// The lower Cholesky factor `L` (`M = L Lᵀ`) of the last forward dynamics (upper
+    /// triangle unspecified).
+    pub fn mass_matrix_cholesky(&self) -> &DMatrix<f64> {
+        &self.cholesky
+    }
+
+    /// Recomputes the bodies' spatial inertias for the current pose if the last forward
+    /// kinematics has not been seen yet.
+    pub(crate) fn ensure_inertias(&mut self, model: &Model) {
+        if self.inertia_generation == self.fk_generation {
+            return;
+        }
+        for i in 0..self.nq {
+            let r = rotation_matrix(&self.placements[i]);
+            let c = Vector3::new(self.coms[i].e1, self.coms[i].e2, self.coms[i].e3);
+            let m = model.masses[i];
+            let i_c = r * model.inertias[i] * r.transpose();
+            let i_o = i_c + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
+            self.inertias[i] = SpatialInertia {
+                mass: m,
+                h: c * m,
+                i_o,
+            };
+        }
+        self.inertia_generation = self.fk_generation;
+    }
+}
+
+/// Panics with a clear message when a joint vector has the wrong length.
+#[inline]
+#[track_caller]
+pub(crate) fn check_len(what: &str, v: &[f64], n: usize) {
+    assert!(
+        v.len() == n,
+        "{what} has {} entries but the model has {n} joints",
+        v.len()
+    );
+}
