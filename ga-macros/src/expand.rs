@@ -119,7 +119,7 @@ impl<'m> Expander<'m> {
 
     /// An expression building `out` from canonical-blade polynomials.
     fn construct(&self, out: Out, polys: &Polys, vars: &[String]) -> String {
-        let k = &self.k;
+        let _k = &self.k;
         match out {
             Out::Type(i) => {
                 let t = self.ty(i);
@@ -127,7 +127,7 @@ impl<'m> Expander<'m> {
                 for b in &t.blades {
                     let p = polys.get(&b.mask).cloned().unwrap_or_default();
                     let p = if b.sign < 0 { negated(&p) } else { p };
-                    let _ = write!(s, "{}: {}, ", b.field, p.emit(vars, k));
+                    let _ = write!(s, "{}: {}, ", b.field, p.emit(vars));
                 }
                 s.push('}');
                 s
@@ -136,7 +136,7 @@ impl<'m> Expander<'m> {
                 let mut s = "{ let mut d = Dense::<T>::zero(); ".to_string();
                 for (mask, p) in polys {
                     if !p.is_zero() {
-                        let _ = write!(s, "d.coeffs[{mask}] = {}; ", p.emit(vars, k));
+                        let _ = write!(s, "d.coeffs[{mask}] = {}; ", p.emit(vars));
                     }
                 }
                 s.push_str("d }");
@@ -385,7 +385,7 @@ pub const BASIS: [&str; {n}] = [{names}];
             }
         }
         let vars = self.vars("self", t);
-        let norm_expr = norm.get(&0).cloned().unwrap_or_default().emit(&vars, &k);
+        let norm_expr = norm.get(&0).cloned().unwrap_or_default().emit(&vars);
         // The right complement's type.
         let comp_polys: Polys = t
             .blades
@@ -402,13 +402,11 @@ pub const BASIS: [&str; {n}] = [{names}];
         let comp_name = self.out_name(comp_out);
         let comp_expr = self.construct(comp_out, &comp_polys, &vars);
         let versor_methods = if t.versor {
-            let sandwich = format!(
-                r#"
+            let sandwich = r#"
     /// The full sandwich `a b ã` with every blade it produces (no projection): the
     /// oracle's `sandwich`. Computed densely; use `>>` for the closed form.
     #[inline]
-    pub fn sandwich<B: Into<Dense<T>>>(self, b: B) -> Dense<T> {{ self.to_dense().sandwich(&b.into()) }}"#
-            );
+    pub fn sandwich<B: Into<Dense<T>>>(self, b: B) -> Dense<T> { self.to_dense().sandwich(&b.into()) }"#.to_string();
             let inv = map_fields(&|b| {
                 let s = blade::reverse_sign(blade::grade(b.mask));
                 format!("{}self.{} * r", if s < 0 { "-" } else { "" }, b.field)
@@ -561,7 +559,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         };
         if all_grade(2) {
             let sq = square(&|_| true);
-            let alpha = sq.get(&0).cloned().unwrap_or_default().emit(&vars, k);
+            let alpha = sq.get(&0).cloned().unwrap_or_default().emit(&vars);
             let beta: Polys = sq
                 .iter()
                 .filter(|(m, _)| blade::grade(**m) == 4)
@@ -649,9 +647,9 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
                 let beta_lets: String = beta
                     .iter()
                     .enumerate()
-                    .map(|(j, (_, p))| format!("let beta{j} = {};", p.emit(&vars, k)))
+                    .map(|(j, (_, p))| format!("let beta{j} = {};", p.emit(&vars)))
                     .collect();
-                let beta_sq_expr = beta_sq.get(&0).cloned().unwrap_or_default().emit(&v2, k);
+                let beta_sq_expr = beta_sq.get(&0).cloned().unwrap_or_default().emit(&v2);
                 let bb_lets: String = t
                     .blades
                     .iter()
@@ -659,7 +657,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
                     .map(|(x, b)| {
                         let p = b_beta.get(&b.mask).cloned().unwrap_or_default();
                         let p = if b.sign < 0 { negated(&p) } else { p };
-                        format!("let bb{x} = {};", p.emit(&v2, k))
+                        format!("let bb{x} = {};", p.emit(&v2))
                     })
                     .collect();
                 let fields: String = target
@@ -729,7 +727,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
                 if let Some(bi) = self.m.smallest_type_where(&biv, only_bivectors) {
                     let target = self.ty(bi);
                     {
-                        let lam = sq.get(&0).cloned().unwrap_or_default().emit(&vars, k);
+                        let lam = sq.get(&0).cloned().unwrap_or_default().emit(&vars);
                         let scalar_field = &t
                             .blades
                             .iter()
@@ -802,14 +800,14 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         self.stats
             .multiplies
             .insert(format!("{an} {method} {bn}"), Self::multiplies(&polys));
-        let _ = write!(
+        let _ = writeln!(
             self.code,
-            "impl<T: {k}::Scalar> {k}::{tr}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] #[allow(unused_variables)] fn {method}(self, b: {bn}<T>) -> {on} {{ let a = self; {body} }} }}\n"
+            "impl<T: {k}::Scalar> {k}::{tr}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] #[allow(unused_variables)] fn {method}(self, b: {bn}<T>) -> {on} {{ let a = self; {body} }} }}"
         );
         if let Some((otr, ometh)) = operator(op) {
-            let _ = write!(
+            let _ = writeln!(
                 self.code,
-                "impl<T: {k}::Scalar> ::core::ops::{otr}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] fn {ometh}(self, b: {bn}<T>) -> {on} {{ {k}::{tr}::{method}(self, b) }} }}\n"
+                "impl<T: {k}::Scalar> ::core::ops::{otr}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] fn {ometh}(self, b: {bn}<T>) -> {on} {{ {k}::{tr}::{method}(self, b) }} }}"
             );
         }
     }
@@ -847,9 +845,9 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
             // `a − a` cancels symbolically only for the same variables; keep the union.
             let body = self.construct(out, &polys, &vars);
             let (an, bn, on) = (a.name.to_string(), b.name.to_string(), self.out_name(out));
-            let _ = write!(
+            let _ = writeln!(
                 self.code,
-                "impl<T: {k}::Scalar> ::core::ops::{name}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] fn {method}(self, b: {bn}<T>) -> {on} {{ let a = self; {body} }} }}\n"
+                "impl<T: {k}::Scalar> ::core::ops::{name}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] fn {method}(self, b: {bn}<T>) -> {on} {{ let a = self; {body} }} }}"
             );
         }
     }
@@ -878,9 +876,9 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
             })
             .collect();
         let (an, bn) = (a.name.to_string(), b.name.to_string());
-        let _ = write!(
+        let _ = writeln!(
             self.code,
-            "impl<T: {k}::Scalar> From<{an}<T>> for {bn}<T> {{ #[inline] #[allow(unused_variables)] fn from(v: {an}<T>) -> {bn}<T> {{ let z = T::zero(); {bn} {{ {fields} }} }} }}\n"
+            "impl<T: {k}::Scalar> From<{an}<T>> for {bn}<T> {{ #[inline] #[allow(unused_variables)] fn from(v: {an}<T>) -> {bn}<T> {{ let z = T::zero(); {bn} {{ {fields} }} }} }}"
         );
     }
 
@@ -939,7 +937,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         // Expression of output blade k: Σ_j b_j (Σ c m).
         let blade_expr = |kk: usize, negate: bool, mults: &mut usize| -> String {
             let Some(by_j) = full.get(&kk) else {
-                return format!("T::zero()");
+                return "T::zero()".to_string();
             };
             let mut parts = Vec::new();
             for (j, p) in by_j {
@@ -948,7 +946,7 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
                     inner.add(vec![monos[m] as u16], if negate { -*c } else { *c });
                 }
                 *mults += 1 + inner.multiplies();
-                parts.push(format!("{} * ({})", bvars[*j], inner.emit(&mvars, &k)));
+                parts.push(format!("{} * ({})", bvars[*j], inner.emit(&mvars)));
             }
             parts.join(" + ")
         };

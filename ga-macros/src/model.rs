@@ -274,7 +274,7 @@ fn build_basis(spec: BasisSpec, ortho: Option<(Ident, Vec<VectorDecl>)>) -> syn:
                 check_vector_name(&v.name, &names)?;
                 let coeffs = match &v.value {
                     None => {
-                        let idx = onames.iter().position(|n| *n == v.name.to_string()).ok_or_else(|| {
+                        let idx = onames.iter().position(|n| v.name == n).ok_or_else(|| {
                             syn::Error::new(
                                 v.name.span(),
                                 format!("`{}` is not an orthonormal vector; write it as a combination, `{} = …`", v.name, v.name),
@@ -372,22 +372,19 @@ fn eval_linear(expr: &Expr, names: &[String]) -> syn::Result<Linear> {
                 .path
                 .get_ident()
                 .ok_or_else(|| syn::Error::new_spanned(p, "expected a basis vector name"))?;
-            let idx = names
-                .iter()
-                .position(|x| *x == id.to_string())
-                .ok_or_else(|| {
-                    syn::Error::new(
-                        id.span(),
-                        if names.is_empty() {
-                            "expected a number".to_string()
-                        } else {
-                            format!(
-                                "`{id}` is not a vector of the orthonormal basis ({})",
-                                names.join(", ")
-                            )
-                        },
-                    )
-                })?;
+            let idx = names.iter().position(|x| id == x).ok_or_else(|| {
+                syn::Error::new(
+                    id.span(),
+                    if names.is_empty() {
+                        "expected a number".to_string()
+                    } else {
+                        format!(
+                            "`{id}` is not a vector of the orthonormal basis ({})",
+                            names.join(", ")
+                        )
+                    },
+                )
+            })?;
             let mut v = vec![Rational::zero(); n];
             v[idx] = Rational::one();
             Ok(Linear::Vector(v))

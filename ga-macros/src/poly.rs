@@ -52,7 +52,7 @@ impl Poly {
     /// Rust source for the polynomial, naming variable `i` as `vars[i]`, with terms of
     /// equal coefficient magnitude grouped (`k * (x + y − z)`). `T` is the scalar type
     /// and `k` the façade crate's path.
-    pub fn emit(&self, vars: &[String], krate: &str) -> String {
+    pub fn emit(&self, vars: &[String]) -> String {
         if self.terms.is_empty() {
             return "T::zero()".to_string();
         }
@@ -65,7 +65,7 @@ impl Poly {
         }
         let mut out = String::new();
         // Unit coefficients first, so the expression rarely starts with a negation.
-        let mut ordered: Vec<(&Rational, &Vec<(bool, &Vec<u16>)>)> = groups.iter().collect();
+        let mut ordered: Vec<_> = groups.iter().collect();
         ordered.sort_by_key(|(m, _)| !m.is_one());
         for (gi, (magnitude, terms)) in ordered.iter().enumerate() {
             let mut sum = String::new();
