@@ -41,7 +41,7 @@ pub(crate) fn cholesky_in_place(
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
-        if !(d > f64::EPSILON * a[(j, j)].abs()) || !d.is_finite() {
+        if d.is_nan() || d <= f64::EPSILON * a[(j, j)].abs() || !d.is_finite() {
             return Err(DynamicsError::SingularMassMatrix { joint: j, pivot: d });
         }
         let djj = d.sqrt();
@@ -95,8 +95,8 @@ pub fn forward_dynamics_from_kinematics<'d>(
     check_len("tau", tau, n);
     crba_from_kinematics(model, data);
     rnea_pass(model, data, Some(qd), None, true);
-    for i in 0..n {
-        data.qdd[i] = tau[i] - data.rhs[i];
+    for (i, t) in tau.iter().enumerate() {
+        data.qdd[i] = t - data.rhs[i];
     }
     cholesky_in_place(&data.mass_matrix, &mut data.cholesky)?;
     cholesky_solve_in_place(&data.cholesky, &mut data.qdd);

@@ -91,14 +91,14 @@ pub fn forward_velocities(model: &Model, data: &mut Data, qd: &[f64]) {
     let n = model.nq();
     check_len("qd", qd, n);
     let mut v = Line::zero();
-    for j in 0..n {
+    for (j, &rate) in qd.iter().enumerate() {
         let s = data.axes[j];
         data.axes_dot[j] = if j == 0 {
             Line::zero()
         } else {
             s.commutator(v)
         };
-        v = v + s * qd[j];
+        v = v + s * rate;
         data.velocities[j] = v;
     }
 }

@@ -9,6 +9,7 @@ pub mod eval;
 pub mod forward_dynamics;
 pub mod forward_kinematics;
 pub mod gravity;
+pub mod ik;
 pub mod jacobian;
 pub mod model;
 pub mod plot;

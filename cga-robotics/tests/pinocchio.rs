@@ -89,7 +89,7 @@ fn check(label: &str, model: &Model, file: &str) -> f64 {
             "  {field:<22} {:>10.3e}  (state {})\n",
             worst.0, worst.1
         ));
-        if !(worst.0 <= TOLERANCE) {
+        if worst.0.is_nan() || worst.0 > TOLERANCE {
             failures.push(format!("{field}: {:e} at state {}", worst.0, worst.1));
         }
         worst_overall = worst_overall.max(worst.0);
