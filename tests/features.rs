@@ -23,7 +23,10 @@ fn serde_round_trip() {
 
 #[test]
 fn bytemuck_casts_a_slice_of_values() {
-    let vs = [g3::Vector::new(1.0f32, 2.0, 3.0), g3::Vector::new(4.0, 5.0, 6.0)];
+    let vs = [
+        g3::Vector::new(1.0f32, 2.0, 3.0),
+        g3::Vector::new(4.0, 5.0, 6.0),
+    ];
     let flat: &[f32] = bytemuck::cast_slice(&vs);
     assert_eq!(flat, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
 }
