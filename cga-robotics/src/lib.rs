@@ -3,6 +3,7 @@
 
 pub mod cga;
 pub mod chain;
+pub mod control;
 pub mod coriolis;
 pub mod crba;
 pub mod eval;
@@ -15,4 +16,7 @@ pub mod model;
 pub mod plot;
 pub mod record;
 pub mod rnea;
+pub mod scenario;
+pub mod simulation;
+pub mod sweep;
 pub mod urdf;

@@ -3,7 +3,17 @@
 //! ```text
 //! cga-arm eval --urdf FILE --tool LINK [--gravity GX,GY,GZ] --states STATES.json [--pretty]
 //! cga-arm eval --paper-arm [--gravity GX,GY,GZ] --states STATES.json
+//! cga-arm simulate [--out DIR] [--duration SECONDS] [--config FILE.toml]
+//!                  [--controller super-twisting|computed-torque] [--no-figures]
+//! cga-arm sweep [--runs N] [--out DIR] [--duration SECONDS] [--seed SEED] [--config FILE.toml]
 //! ```
+//!
+//! `simulate` runs the closed loop (default: the paper's scenario for 10 s; see
+//! [`cga_robotics::scenario`] for the configuration) and writes `run.csv`, `config.toml` (the
+//! effective configuration: `--config DIR/config.toml` repeats the run), `summary.txt`,
+//! `summary.json` and the figures into `--out` (default `out/`), and prints the summary.
+//! `sweep` runs both controllers over randomised plants, disturbances and starts
+//! ([`cga_robotics::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
 //! field holding one, like the reference file `paper_arm.json`; `-` reads standard input) and
@@ -19,11 +29,17 @@
 
 use cga_robotics::eval::{eval_states, parse_states, EvalOutput};
 use cga_robotics::model::{Model, ModelError};
+use cga_robotics::scenario::{write_outputs, ControllerKind, Scenario, ScenarioConfig};
+use cga_robotics::sweep::{
+    run_sweep, sweep_table, write_sweep_csv, write_sweep_plot, SweepOptions,
+};
 use clap::{ArgGroup, Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
-use std::io::{Read, Write};
+use std::io::{IsTerminal, Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 /// Kinematics and dynamics of serial arms in conformal geometric algebra.
 #[derive(Debug, Parser)]
@@ -38,6 +54,58 @@ struct Cli {
 enum Command {
     /// Evaluate kinematics and dynamics at a list of states; prints {"states": [...]} as JSON.
     Eval(EvalArgs),
+    /// Simulate the closed loop (default: the paper's scenario, 10 s) and write run.csv,
+    /// config.toml, the figures and the summary into one folder.
+    Simulate(SimulateArgs),
+    /// Monte-Carlo robustness study of both controllers over randomised plants,
+    /// disturbances and starts; writes sweep.csv and sweep.png/.svg.
+    Sweep(SweepArgs),
+}
+
+/// `simulate` options.
+#[derive(Debug, Args)]
+struct SimulateArgs {
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
+    /// Simulated time in seconds [default: 10, or the config's].
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    duration: Option<f64>,
+    /// Scenario configuration (TOML); absent fields take the paper scenario's values. An
+    /// output folder's config.toml repeats that run.
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
+    /// The controller [default: super-twisting, or the config's].
+    #[arg(long, value_enum)]
+    controller: Option<ControllerKind>,
+    /// Do not draw the figures.
+    #[arg(long)]
+    no_figures: bool,
+}
+
+/// `sweep` options.
+#[derive(Debug, Args)]
+struct SweepArgs {
+    /// Number of randomised draws (each runs both controllers).
+    #[arg(long, value_name = "N", default_value_t = 32)]
+    runs: usize,
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
+    /// Simulated time per run in seconds.
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 10.0,
+        allow_hyphen_values = true
+    )]
+    duration: f64,
+    /// Master seed of the draws.
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    seed: u64,
+    /// Base scenario (TOML) the draws modify [default: the paper's].
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
 }
 
 /// Which robot: a URDF chain or the paper's built-in arm.
@@ -174,6 +242,97 @@ fn run_eval(args: &EvalArgs) -> Result<(), CliError> {
     write_json(&EvalOutput { states }, args.pretty)
 }
 
+fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
+    let mut config = match &args.config {
+        Some(path) => ScenarioConfig::from_file(path).map_err(|e| CliError::new(e.to_string()))?,
+        None => ScenarioConfig::default(),
+    };
+    if let Some(d) = args.duration {
+        config.duration = d;
+    }
+    if let Some(c) = args.controller {
+        config.controller = c;
+    }
+    let scenario = Scenario::new(config).map_err(|e| CliError::new(e.to_string()))?;
+    let start = Instant::now();
+    let record = scenario.run();
+    let wall = start.elapsed();
+    let outputs = write_outputs(&args.out, &scenario, &record, !args.no_figures)
+        .map_err(|e| CliError::new(e.to_string()))?;
+    println!("{}", scenario.describe());
+    println!("{}", outputs.summary);
+    println!(
+        "simulation: {:.1} ms of wall time for {} s simulated ({} controller steps)",
+        wall.as_secs_f64() * 1e3,
+        scenario.config.duration,
+        record.len()
+    );
+    println!(
+        "wrote {} files into {}",
+        outputs.files.len(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
+    let base = match &args.config {
+        Some(path) => ScenarioConfig::from_file(path).map_err(|e| CliError::new(e.to_string()))?,
+        None => ScenarioConfig::default(),
+    };
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(CliError::new(format!(
+            "--duration must be a positive number of seconds, got {}",
+            args.duration
+        )));
+    }
+    if args.seed > i64::MAX as u64 {
+        return Err(CliError::new("--seed must be below 2^63"));
+    }
+    let opts = SweepOptions {
+        runs: args.runs,
+        duration: args.duration,
+        seed: args.seed,
+        base,
+        ..SweepOptions::default()
+    };
+    let total = 2 * args.runs as u64;
+    let bar = if std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(total);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs (eta {eta})",
+        ) {
+            b.set_style(style);
+        }
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let start = Instant::now();
+    let rows = run_sweep(&opts, &|| bar.inc(1)).map_err(|e| CliError::new(e.to_string()))?;
+    bar.finish_and_clear();
+    let wall = start.elapsed();
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| CliError::new(format!("cannot create `{}`: {e}", args.out.display())))?;
+    let csv = args.out.join("sweep.csv");
+    write_sweep_csv(&csv, &rows)
+        .map_err(|e| CliError::new(format!("cannot write `{}`: {e}", csv.display())))?;
+    let figs = write_sweep_plot(&args.out, &rows).map_err(CliError::new)?;
+    print!("{}", sweep_table(&rows));
+    println!(
+        "{} simulations of {} s in {:.1} s of wall time; wrote {} and {}",
+        rows.len(),
+        args.duration,
+        wall.as_secs_f64(),
+        csv.display(),
+        figs.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -188,6 +347,8 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Eval(args) => run_eval(args),
+        Command::Simulate(args) => run_simulate(args),
+        Command::Sweep(args) => run_sweep_cmd(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,634 @@
+//! Closed-loop simulation: a [`Controller`] driving the forward dynamics of a plant model.
+//!
+//! * **Plant**: `q̈ = M⁻¹(τ + τ_d − C q̇ − g) + a_d` of the plant [`Model`] (which may differ
+//!   from the controller's nominal model: [`scaled_model`] scales masses and inertias),
+//!   integrated with fixed-step RK4 (default) or explicit Euler, `plant_step ≤
+//!   control_period` (the period is split into `⌈control_period / plant_step⌉` equal
+//!   substeps).
+//! * **Control**: at every `t_k = k · control_period` the controller sees the (optionally
+//!   noisy) state and returns torques, held constant until `t_{k+1}` (zero-order hold),
+//!   optionally saturated per joint.
+//! * **Disturbance**: `A sin(ω t + φ)` on every joint, as a joint acceleration `a_d` (rad/s²)
+//!   or a joint torque `τ_d` (N·m), evaluated at every RK4 stage.
+//! * **Measurement noise**: Gaussian on `q` and `q̇`, from a seeded generator
+//!   ([`SplitMix64`]): a run is reproducible from its seed.
+//! * **Divergence**: a non-finite state or torque, a joint rate above `max_joint_rate`, or a
+//!   singular mass matrix stop the run; the message goes into [`RunRecord::stopped`] and the
+//!   samples computed so far are kept.
+//!
+//! The [`RunRecord`] gets one sample per controller step (including `t = 0` and the end):
+//! the true state (not the noisy measurement), the applied torque, the true pose from forward
+//! kinematics (cm), the reference, the errors (cm, degrees), `s`, `μ`, and the stick figure
+//! (cm): the world origin (the base), each joint's frame origin in the current pose (a point
+//! on its axis for a revolute joint), the tool point.
+
+use crate::chain::Chain;
+use crate::control::{pose_errors, pose_of, Controller, POSITION_SCALE};
+use crate::forward_dynamics::{forward_dynamics, forward_dynamics_from_kinematics};
+use crate::forward_kinematics::forward_kinematics;
+use crate::model::{Data, Model, ModelError};
+use crate::record::{RunRecord, Sample};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// The plant integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Classical fourth-order Runge–Kutta.
+    #[default]
+    Rk4,
+    /// Explicit Euler (for comparison only).
+    Euler,
+}
+
+/// Where the disturbance enters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DisturbanceKind {
+    /// No disturbance.
+    #[default]
+    None,
+    /// A joint acceleration added to `q̈` (rad/s²).
+    Acceleration,
+    /// A joint torque added to `τ` (N·m).
+    Torque,
+}
+
+/// The external disturbance `A sin(ω t + φ)`, the same on every joint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Disturbance {
+    /// Where it enters.
+    pub kind: DisturbanceKind,
+    /// `A` (rad/s² or N·m).
+    pub amplitude: f64,
+    /// `ω` (rad/s).
+    pub frequency: f64,
+    /// `φ` (rad).
+    pub phase: f64,
+}
+
+impl Default for Disturbance {
+    /// None (with the robustness test's `ω = 3` rad/s ready).
+    fn default() -> Self {
+        Disturbance {
+            kind: DisturbanceKind::None,
+            amplitude: 0.0,
+            frequency: 3.0,
+            phase: 0.0,
+        }
+    }
+}
+
+impl Disturbance {
+    /// The paper-style robustness test: `5 sin(3t)` rad/s² on every joint.
+    pub fn acceleration_5_sin_3t() -> Self {
+        Disturbance {
+            kind: DisturbanceKind::Acceleration,
+            amplitude: 5.0,
+            frequency: 3.0,
+            phase: 0.0,
+        }
+    }
+
+    /// Its value at `t`.
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        match self.kind {
+            DisturbanceKind::None => 0.0,
+            _ => self.amplitude * (self.frequency * t + self.phase).sin(),
+        }
+    }
+}
+
+/// A small seeded generator (SplitMix64) with Gaussian samples (Box–Muller): reproducible
+/// across platforms and versions.
+#[derive(Debug, Clone)]
+pub struct SplitMix64 {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl SplitMix64 {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        SplitMix64 {
+            state: seed,
+            spare: None,
+        }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform_in(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Standard normal.
+    pub fn normal(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+        self.spare = Some(r * s);
+        r * c
+    }
+}
+
+/// Gaussian measurement noise on the state the controller sees.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Noise {
+    /// Standard deviation on `q` (rad).
+    pub q_std: f64,
+    /// Standard deviation on `q̇` (rad/s).
+    pub qd_std: f64,
+    /// The generator's seed.
+    pub seed: u64,
+}
+
+impl Noise {
+    /// Whether any noise is added.
+    pub fn is_active(&self) -> bool {
+        self.q_std > 0.0 || self.qd_std > 0.0
+    }
+}
+
+/// Options of [`simulate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationOptions {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// The controller period (s); default 1 ms.
+    pub control_period: f64,
+    /// The largest plant step (s), `≤ control_period`; default 1 ms.
+    pub plant_step: f64,
+    /// The plant integrator.
+    pub integrator: Integrator,
+    /// The external disturbance.
+    pub disturbance: Disturbance,
+    /// Measurement noise.
+    pub noise: Noise,
+    /// Torque limits: empty for none, one value for every joint, or one per joint (N·m).
+    pub torque_limit: Vec<f64>,
+    /// A joint rate above this (rad/s) counts as divergence.
+    pub max_joint_rate: f64,
+    /// Whether to record the stick figure (for the 3D figures).
+    pub record_skeleton: bool,
+}
+
+impl Default for SimulationOptions {
+    /// 10 s, 1 kHz control, 1 ms RK4 plant step, no disturbance, noise or saturation, joint
+    /// rates above 200 rad/s count as divergence, skeleton recorded.
+    fn default() -> Self {
+        SimulationOptions {
+            duration: 10.0,
+            control_period: 1e-3,
+            plant_step: 1e-3,
+            integrator: Integrator::Rk4,
+            disturbance: Disturbance::default(),
+            noise: Noise::default(),
+            torque_limit: Vec::new(),
+            max_joint_rate: 200.0,
+            record_skeleton: true,
+        }
+    }
+}
+
+/// Invalid arguments of [`simulate`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimulationError {
+    /// A vector has the wrong length.
+    #[error("{what} has {got} entries, expected {expected}")]
+    Length {
+        /// Which vector.
+        what: &'static str,
+        /// The length required.
+        expected: String,
+        /// The length given.
+        got: usize,
+    },
+    /// An option is out of range.
+    #[error("{field}: {message}")]
+    Invalid {
+        /// The option.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// `model`'s chain with body masses scaled by `mass_scale` and inertias (about the centres
+/// of mass) by `inertia_scale`: the plant of a model-mismatch test.
+pub fn scaled_model(
+    chain: &Chain,
+    gravity: Vector3<f64>,
+    mass_scale: f64,
+    inertia_scale: f64,
+) -> Result<Model, ModelError> {
+    let mut c = chain.clone();
+    for b in &mut c.bodies {
+        b.mass *= mass_scale;
+        b.inertia *= inertia_scale;
+    }
+    Model::from_chain(&c, gravity)
+}
+
+impl SimulationOptions {
+    /// Checks the ranges (positive finite times, `plant_step ≤ control_period`, …).
+    pub fn validate(&self, n: usize) -> Result<(), SimulationError> {
+        let positive = |field: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(SimulationError::Invalid {
+                    field,
+                    message: format!("must be a positive finite number, got {v}"),
+                })
+            }
+        };
+        if !(self.duration.is_finite() && self.duration >= 0.0) {
+            return Err(SimulationError::Invalid {
+                field: "duration",
+                message: format!("must be a finite number ≥ 0, got {}", self.duration),
+            });
+        }
+        positive("control_period", self.control_period)?;
+        positive("plant_step", self.plant_step)?;
+        positive("max_joint_rate", self.max_joint_rate)?;
+        if self.plant_step > self.control_period * (1.0 + 1e-12) {
+            return Err(SimulationError::Invalid {
+                field: "plant_step",
+                message: format!(
+                    "must not exceed control_period ({} s), got {} s",
+                    self.control_period, self.plant_step
+                ),
+            });
+        }
+        if self.duration / self.control_period > 1e8 {
+            return Err(SimulationError::Invalid {
+                field: "duration",
+                message: "more than 1e8 controller steps".into(),
+            });
+        }
+        let d = &self.disturbance;
+        for (field, v) in [
+            ("disturbance.amplitude", d.amplitude),
+            ("disturbance.frequency", d.frequency),
+            ("disturbance.phase", d.phase),
+        ] {
+            if !v.is_finite() {
+                return Err(SimulationError::Invalid {
+                    field,
+                    message: format!("must be finite, got {v}"),
+                });
+            }
+        }
+        for (field, v) in [
+            ("noise.q_std", self.noise.q_std),
+            ("noise.qd_std", self.noise.qd_std),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(SimulationError::Invalid {
+                    field,
+                    message: format!("must be a finite number ≥ 0, got {v}"),
+                });
+            }
+        }
+        if !(self.torque_limit.is_empty() || self.torque_limit.len() == 1)
+            && self.torque_limit.len() != n
+        {
+            return Err(SimulationError::Length {
+                what: "torque_limit",
+                expected: format!("0, 1 or {n}"),
+                got: self.torque_limit.len(),
+            });
+        }
+        if let Some(v) = self
+            .torque_limit
+            .iter()
+            .find(|v| !(v.is_finite() && **v > 0.0))
+        {
+            return Err(SimulationError::Invalid {
+                field: "torque_limit",
+                message: format!("every limit must be a positive finite number, got {v}"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The number of plant substeps per control period.
+    pub fn substeps(&self) -> usize {
+        ((self.control_period / self.plant_step) * (1.0 - 1e-12))
+            .ceil()
+            .max(1.0) as usize
+    }
+
+    /// The number of controller steps after `t = 0`.
+    pub fn control_steps(&self) -> usize {
+        (self.duration / self.control_period - 1e-9).ceil().max(0.0) as usize
+    }
+}
+
+/// The plant's state derivative with the torque held and the disturbance at `t`.
+struct Plant<'m> {
+    model: &'m Model,
+    data: Data,
+    tau_total: Vec<f64>,
+    disturbance: Disturbance,
+    integrator: Integrator,
+    /// `data` holds the forward kinematics of the next `accel` call's `q` (set after
+    /// recording, consumed by the first RK4 stage).
+    kinematics_ready: bool,
+}
+
+impl Plant<'_> {
+    /// `q̈` at `(t, q, qd)` for the held torque `tau`, into `out`.
+    fn accel(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let d = self.disturbance.value(t);
+        let (dtau, dacc) = match self.disturbance.kind {
+            DisturbanceKind::Torque => (d, 0.0),
+            DisturbanceKind::Acceleration => (0.0, d),
+            DisturbanceKind::None => (0.0, 0.0),
+        };
+        for (tt, &t0) in self.tau_total.iter_mut().zip(tau) {
+            *tt = t0 + dtau;
+        }
+        let qdd = if std::mem::take(&mut self.kinematics_ready) {
+            forward_dynamics_from_kinematics(self.model, &mut self.data, qd, &self.tau_total)
+        } else {
+            forward_dynamics(self.model, &mut self.data, q, qd, &self.tau_total)
+        }
+        .map_err(|e| e.to_string())?;
+        for (o, &a) in out.iter_mut().zip(qdd.iter()) {
+            *o = a + dacc;
+        }
+        Ok(())
+    }
+}
+
+/// Preallocated RK4 stage buffers.
+struct Stages {
+    kq: [Vec<f64>; 4],
+    kv: [Vec<f64>; 4],
+    q: Vec<f64>,
+    v: Vec<f64>,
+}
+
+impl Stages {
+    fn new(n: usize) -> Self {
+        let z = || vec![0.0; n];
+        Stages {
+            kq: [z(), z(), z(), z()],
+            kv: [z(), z(), z(), z()],
+            q: z(),
+            v: z(),
+        }
+    }
+}
+
+fn step_plant(
+    plant: &mut Plant<'_>,
+    st: &mut Stages,
+    t: f64,
+    h: f64,
+    q: &mut [f64],
+    qd: &mut [f64],
+    tau: &[f64],
+) -> Result<(), String> {
+    let n = q.len();
+    match plant.integrator {
+        Integrator::Euler => {
+            plant.accel(t, q, qd, tau, &mut st.kv[0])?;
+            for i in 0..n {
+                q[i] += h * qd[i];
+                qd[i] += h * st.kv[0][i];
+            }
+        }
+        Integrator::Rk4 => {
+            let offsets = [0.0, 0.5 * h, 0.5 * h, h];
+            for (s, &c) in offsets.iter().enumerate() {
+                if s == 0 {
+                    st.q.copy_from_slice(q);
+                    st.v.copy_from_slice(qd);
+                } else {
+                    for i in 0..n {
+                        st.q[i] = q[i] + c * st.kq[s - 1][i];
+                        st.v[i] = qd[i] + c * st.kv[s - 1][i];
+                    }
+                }
+                st.kq[s].copy_from_slice(&st.v);
+                let (q_s, v_s) = (&st.q, &st.v);
+                plant.accel(t + c, q_s, v_s, tau, &mut st.kv[s])?;
+            }
+            for i in 0..n {
+                q[i] +=
+                    h / 6.0 * (st.kq[0][i] + 2.0 * st.kq[1][i] + 2.0 * st.kq[2][i] + st.kq[3][i]);
+                qd[i] +=
+                    h / 6.0 * (st.kv[0][i] + 2.0 * st.kv[1][i] + 2.0 * st.kv[2][i] + st.kv[3][i]);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The stick figure in cm: the world origin, each joint frame origin, the tool point (from
+/// the kinematics in `data`).
+pub fn skeleton_cm(model: &Model, data: &Data) -> Vec<[f64; 3]> {
+    let mut pts = Vec::with_capacity(model.nq() + 2);
+    pts.push([0.0, 0.0, 0.0]);
+    for j in 0..model.nq() {
+        let p = data.placements()[j] >> model.joint_origins()[j];
+        pts.push([
+            p.e1 * POSITION_SCALE,
+            p.e2 * POSITION_SCALE,
+            p.e3 * POSITION_SCALE,
+        ]);
+    }
+    let x = data.tool_position() * POSITION_SCALE;
+    pts.push([x.x, x.y, x.z]);
+    pts
+}
+
+fn first_non_finite(v: &[f64]) -> Option<usize> {
+    v.iter().position(|x| !x.is_finite())
+}
+
+/// Runs the closed loop from `(q0, qd0)` for `opts.duration` and records it.
+///
+/// The controller is [`reset`](Controller::reset) first. Divergence does not return an
+/// error: the record stops there with [`RunRecord::stopped`] set.
+pub fn simulate(
+    plant_model: &Model,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    opts: &SimulationOptions,
+) -> Result<RunRecord, SimulationError> {
+    let n = plant_model.nq();
+    if controller.nq() != n {
+        return Err(SimulationError::Length {
+            what: "the controller's joints",
+            expected: n.to_string(),
+            got: controller.nq(),
+        });
+    }
+    for (what, v) in [("q0", q0), ("qd0", qd0)] {
+        if v.len() != n {
+            return Err(SimulationError::Length {
+                what,
+                expected: n.to_string(),
+                got: v.len(),
+            });
+        }
+        if let Some(i) = first_non_finite(v) {
+            return Err(SimulationError::Invalid {
+                field: what,
+                message: format!("entry {} is not finite ({})", i + 1, v[i]),
+            });
+        }
+    }
+    opts.validate(n)?;
+    controller.reset();
+
+    let steps = opts.control_steps();
+    let substeps = opts.substeps();
+    let tc = opts.control_period;
+    let h = tc / substeps as f64;
+    let limit = |j: usize| match opts.torque_limit.len() {
+        0 => f64::INFINITY,
+        1 => opts.torque_limit[0],
+        _ => opts.torque_limit[j],
+    };
+
+    let mut record = RunRecord::with_capacity(n, steps + 1);
+    record.limits = Some(plant_model.position_limits().to_vec());
+    let mut plant = Plant {
+        model: plant_model,
+        data: Data::new(plant_model),
+        tau_total: vec![0.0; n],
+        disturbance: opts.disturbance,
+        integrator: opts.integrator,
+        kinematics_ready: false,
+    };
+    let mut stages = Stages::new(n);
+    let mut rng = SplitMix64::new(opts.noise.seed);
+    let noisy = opts.noise.is_active();
+    let mut q = q0.to_vec();
+    let mut qd = qd0.to_vec();
+    let mut q_meas = q.clone();
+    let mut qd_meas = qd.clone();
+    let mut tau = vec![0.0; n];
+
+    for k in 0..=steps {
+        let t = k as f64 * tc;
+        // measurement
+        if noisy {
+            for i in 0..n {
+                q_meas[i] = q[i] + opts.noise.q_std * rng.normal();
+                qd_meas[i] = qd[i] + opts.noise.qd_std * rng.normal();
+            }
+        } else {
+            q_meas.copy_from_slice(&q);
+            qd_meas.copy_from_slice(&qd);
+        }
+        let dt = if k < steps { tc } else { 0.0 };
+        let raw = controller.step(t, &q_meas, &qd_meas, dt);
+        if let Some(j) = first_non_finite(raw) {
+            record.stopped = Some(format!(
+                "the controller returned a non-finite torque at t = {t} s (joint {}: {})",
+                j + 1,
+                raw[j]
+            ));
+            break;
+        }
+        for j in 0..n {
+            let l = limit(j);
+            tau[j] = raw[j].clamp(-l, l);
+        }
+        // record the true state (the plant's kinematics at q serve the first RK4 stage too)
+        forward_kinematics(plant_model, &mut plant.data, &q);
+        plant.kinematics_ready = true;
+        let fk = &plant.data;
+        let pose = pose_of(fk);
+        let info = controller.info();
+        let (e_pos, e_ang) = pose_errors(&pose, &info.pose_ref);
+        let pr = info.pose_ref;
+        record.push(Sample {
+            t,
+            q: q.clone(),
+            qd: qd.clone(),
+            tau: tau.clone(),
+            pos: [pose[0], pose[1], pose[2]],
+            dir: [pose[3], pose[4], pose[5]],
+            pos_ref: [pr[0], pr[1], pr[2]],
+            dir_ref: [pr[3], pr[4], pr[5]],
+            e_pos,
+            e_ang,
+            s: controller.sliding_variable().to_vec(),
+            mu: controller.integral_state().to_vec(),
+            skeleton: if opts.record_skeleton {
+                skeleton_cm(plant_model, fk)
+            } else {
+                Vec::new()
+            },
+        });
+        if k == steps {
+            break;
+        }
+        // plant
+        let mut failure = None;
+        for sub in 0..substeps {
+            let ts = t + sub as f64 * h;
+            if let Err(e) = step_plant(&mut plant, &mut stages, ts, h, &mut q, &mut qd, &tau) {
+                failure = Some(format!("the plant's dynamics failed at t = {ts} s: {e}"));
+                break;
+            }
+        }
+        let t_next = (k + 1) as f64 * tc;
+        if failure.is_none() {
+            if let Some(i) = first_non_finite(&q).or_else(|| first_non_finite(&qd)) {
+                failure = Some(format!(
+                    "non-finite state at t = {t_next} s (joint {}): the simulation diverged",
+                    i + 1
+                ));
+            } else if let Some(i) = qd.iter().position(|v| v.abs() > opts.max_joint_rate) {
+                failure = Some(format!(
+                    "diverged at t = {t_next} s: joint {} rate {:.4e} rad/s exceeds \
+                     max_joint_rate = {} rad/s",
+                    i + 1,
+                    qd[i],
+                    opts.max_joint_rate
+                ));
+            }
+        }
+        if let Some(msg) = failure {
+            record.stopped = Some(msg);
+            break;
+        }
+    }
+    Ok(record)
+}

@@ -1,0 +1,521 @@
+//! Monte-Carlo robustness study: both controllers over randomised plants, disturbances and
+//! starts.
+//!
+//! Run `i` draws, from a generator seeded with `(seed, i)` (so a run does not depend on the
+//! others or on the thread that runs it):
+//!
+//! * the plant's mass and inertia scales, each uniform in `[0.7, 1.3]`;
+//! * a joint-acceleration disturbance `A sin(3t + φ)`, `A` uniform in `[0, 5]` rad/s², `φ` in
+//!   `[0, 2π)`;
+//! * the start offset from the exact IK solution, each joint uniform in `[−0.3, 0.3]` rad.
+//!
+//! Both controllers run each draw (in parallel with rayon); each gives a [`SweepRow`]: the
+//! parameters, RMS and max position and orientation errors for `t ≥ 2 s`, the peak torque and
+//! whether the run diverged. [`write_sweep_csv`] and [`write_sweep_plot`] write `sweep.csv`
+//! and `sweep.png` / `sweep.svg`; [`sweep_table`] is the printed summary.
+
+use crate::record::RunRecord;
+use crate::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
+use crate::simulation::{DisturbanceKind, SplitMix64};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The ranges the runs are drawn from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRanges {
+    /// Plant mass scale.
+    pub mass_scale: (f64, f64),
+    /// Plant inertia scale.
+    pub inertia_scale: (f64, f64),
+    /// Disturbance amplitude (rad/s²).
+    pub disturbance_amplitude: (f64, f64),
+    /// Disturbance frequency (rad/s), fixed.
+    pub disturbance_frequency: f64,
+    /// Largest start offset per joint (rad).
+    pub offset: f64,
+}
+
+impl Default for SweepRanges {
+    fn default() -> Self {
+        SweepRanges {
+            mass_scale: (0.7, 1.3),
+            inertia_scale: (0.7, 1.3),
+            disturbance_amplitude: (0.0, 5.0),
+            disturbance_frequency: 3.0,
+            offset: 0.3,
+        }
+    }
+}
+
+/// Options of [`run_sweep`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Number of randomised draws (each runs both controllers).
+    pub runs: usize,
+    /// Simulated time per run (s).
+    pub duration: f64,
+    /// The master seed.
+    pub seed: u64,
+    /// The scenario every draw modifies (gains, reference, rates, robot…).
+    pub base: ScenarioConfig,
+    /// The ranges.
+    pub ranges: SweepRanges,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions {
+            runs: 32,
+            duration: 10.0,
+            seed: 1,
+            base: ScenarioConfig::default(),
+            ranges: SweepRanges::default(),
+        }
+    }
+}
+
+/// The parameters of one draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepDraw {
+    /// Draw index.
+    pub run: usize,
+    /// Plant mass scale.
+    pub mass_scale: f64,
+    /// Plant inertia scale.
+    pub inertia_scale: f64,
+    /// Disturbance amplitude (rad/s²).
+    pub disturbance_amplitude: f64,
+    /// Disturbance phase (rad).
+    pub disturbance_phase: f64,
+    /// Start offset (rad).
+    pub offset: Vec<f64>,
+}
+
+/// One run of one controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    /// The draw.
+    pub draw: SweepDraw,
+    /// The controller.
+    pub controller: ControllerKind,
+    /// RMS of `e_pos` for `t ≥ 2 s` (cm); NaN if the run ended before.
+    pub rms_pos_cm: f64,
+    /// Max of `e_pos` for `t ≥ 2 s` (cm).
+    pub max_pos_cm: f64,
+    /// RMS of `e_ang` for `t ≥ 2 s` (degrees).
+    pub rms_ang_deg: f64,
+    /// Max of `e_ang` for `t ≥ 2 s` (degrees).
+    pub max_ang_deg: f64,
+    /// Peak `|τ|` over the run and the joints (N·m).
+    pub peak_tau: f64,
+    /// Whether the run stopped early (divergence).
+    pub diverged: bool,
+    /// Why it stopped, if it did.
+    pub stopped: Option<String>,
+}
+
+/// The draws of a sweep (deterministic in `opts.seed`).
+pub fn sweep_draws(opts: &SweepOptions, n: usize) -> Vec<SweepDraw> {
+    let r = &opts.ranges;
+    (0..opts.runs)
+        .map(|run| {
+            let mut rng = SplitMix64::new(
+                opts.seed
+                    .wrapping_mul(0x2545_F491_4F6C_DD1D)
+                    .wrapping_add(run as u64),
+            );
+            SweepDraw {
+                run,
+                mass_scale: rng.uniform_in(r.mass_scale.0, r.mass_scale.1),
+                inertia_scale: rng.uniform_in(r.inertia_scale.0, r.inertia_scale.1),
+                disturbance_amplitude: rng
+                    .uniform_in(r.disturbance_amplitude.0, r.disturbance_amplitude.1),
+                disturbance_phase: rng.uniform_in(0.0, std::f64::consts::TAU),
+                offset: (0..n)
+                    .map(|_| rng.uniform_in(-r.offset, r.offset))
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// The configuration of one draw.
+pub fn draw_config(opts: &SweepOptions, d: &SweepDraw) -> ScenarioConfig {
+    let mut c = opts.base.clone();
+    c.duration = opts.duration;
+    c.mismatch.mass_scale = d.mass_scale;
+    c.mismatch.inertia_scale = d.inertia_scale;
+    c.disturbance.kind = DisturbanceKind::Acceleration;
+    c.disturbance.amplitude = d.disturbance_amplitude;
+    c.disturbance.frequency = opts.ranges.disturbance_frequency;
+    c.disturbance.phase = d.disturbance_phase;
+    c.initial.q = None;
+    c.initial.offset = Some(d.offset.clone());
+    c
+}
+
+fn row_of(draw: &SweepDraw, controller: ControllerKind, rec: &RunRecord) -> SweepRow {
+    let s = rec.summarize(0.02, 0.03);
+    let (rms_pos_cm, max_pos_cm, rms_ang_deg, max_ang_deg) = match &s.after_2s {
+        Some(a) => (a.rms_pos_cm, a.max_pos_cm, a.rms_ang_deg, a.max_ang_deg),
+        None => (f64::NAN, f64::NAN, f64::NAN, f64::NAN),
+    };
+    SweepRow {
+        draw: draw.clone(),
+        controller,
+        rms_pos_cm,
+        max_pos_cm,
+        rms_ang_deg,
+        max_ang_deg,
+        peak_tau: s.peak_tau_overall,
+        diverged: rec.stopped.is_some(),
+        stopped: rec.stopped.clone(),
+    }
+}
+
+/// Runs every draw with both controllers, in parallel; `progress` is called after each
+/// simulation (from any thread). Rows come in draw order, super-twisting first.
+pub fn run_sweep(
+    opts: &SweepOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<SweepRow>, ConfigError> {
+    if opts.runs == 0 {
+        return Ok(Vec::new());
+    }
+    // The joint count and a validation of the base configuration.
+    let probe = Scenario::new(ScenarioConfig {
+        duration: opts.duration,
+        ..opts.base.clone()
+    })?;
+    let n = probe.model.nq();
+    let draws = sweep_draws(opts, n);
+    let scenarios: Vec<Scenario> = draws
+        .iter()
+        .map(|d| {
+            let mut s = Scenario::new(draw_config(opts, d))?;
+            s.options.record_skeleton = false;
+            Ok(s)
+        })
+        .collect::<Result<_, ConfigError>>()?;
+    let jobs: Vec<(usize, ControllerKind)> = (0..draws.len())
+        .flat_map(|i| ControllerKind::ALL.into_iter().map(move |k| (i, k)))
+        .collect();
+    let rows = jobs
+        .par_iter()
+        .map(|&(i, kind)| {
+            let rec = scenarios[i].run_with(kind);
+            progress();
+            row_of(&draws[i], kind, &rec)
+        })
+        .collect();
+    Ok(rows)
+}
+
+/// Writes `sweep.csv`: one row per run and controller.
+pub fn write_sweep_csv(path: &Path, rows: &[SweepRow]) -> std::io::Result<()> {
+    let n = rows.first().map_or(0, |r| r.draw.offset.len());
+    let mut s = String::from(
+        "run,controller,mass_scale,inertia_scale,disturbance_amplitude,disturbance_phase",
+    );
+    for j in 1..=n {
+        let _ = write!(s, ",offset{j}");
+    }
+    s.push_str(",rms_pos_cm,max_pos_cm,rms_ang_deg,max_ang_deg,peak_tau,diverged\n");
+    for r in rows {
+        let d = &r.draw;
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{}",
+            d.run,
+            r.controller,
+            d.mass_scale,
+            d.inertia_scale,
+            d.disturbance_amplitude,
+            d.disturbance_phase
+        );
+        for o in &d.offset {
+            let _ = write!(s, ",{o}");
+        }
+        let _ = writeln!(
+            s,
+            ",{},{},{},{},{},{}",
+            r.rms_pos_cm, r.max_pos_cm, r.rms_ang_deg, r.max_ang_deg, r.peak_tau, r.diverged
+        );
+    }
+    std::fs::write(path, s)
+}
+
+/// Median, quartiles and extremes of the finite values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// Number of finite values.
+    pub count: usize,
+    /// Smallest.
+    pub min: f64,
+    /// First quartile.
+    pub q1: f64,
+    /// Median.
+    pub median: f64,
+    /// Third quartile.
+    pub q3: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Spread {
+    /// The spread of the finite values of `v` (`None` if there is none).
+    pub fn of(v: impl IntoIterator<Item = f64>) -> Option<Spread> {
+        let mut v: Vec<f64> = v.into_iter().filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| {
+            let x = p * (v.len() - 1) as f64;
+            let (i, f) = (x.floor() as usize, x.fract());
+            if i + 1 < v.len() {
+                v[i] * (1.0 - f) + v[i + 1] * f
+            } else {
+                v[i]
+            }
+        };
+        Some(Spread {
+            count: v.len(),
+            min: v[0],
+            q1: q(0.25),
+            median: q(0.5),
+            q3: q(0.75),
+            max: v[v.len() - 1],
+        })
+    }
+}
+
+/// The printed table: per controller, the spread of the errors after 2 s, the peak torque
+/// and the number of diverged runs.
+pub fn sweep_table(rows: &[SweepRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<16} {:>5} {:>8}   {:>23}   {:>23}   {:>9}   {:>9}",
+        "controller",
+        "runs",
+        "diverged",
+        "max e_pos t≥2s (cm)",
+        "max e_ang t≥2s (°)",
+        "rms e_pos",
+        "peak |τ|"
+    );
+    let _ = writeln!(
+        s,
+        "{:<16} {:>5} {:>8}   {:>11} {:>11}   {:>11} {:>11}   {:>9}   {:>9}",
+        "", "", "", "median", "worst", "median", "worst", "median", "worst"
+    );
+    for kind in ControllerKind::ALL {
+        let sel: Vec<&SweepRow> = rows.iter().filter(|r| r.controller == kind).collect();
+        if sel.is_empty() {
+            continue;
+        }
+        let ok = || sel.iter().filter(|r| !r.diverged);
+        let div = sel.len() - ok().count();
+        let p = Spread::of(ok().map(|r| r.max_pos_cm));
+        let a = Spread::of(ok().map(|r| r.max_ang_deg));
+        let rp = Spread::of(ok().map(|r| r.rms_pos_cm));
+        let t = Spread::of(ok().map(|r| r.peak_tau));
+        let f = |x: Option<Spread>, g: fn(&Spread) -> f64| {
+            x.map_or("-".to_owned(), |x| format!("{:.3e}", g(&x)))
+        };
+        let _ = writeln!(
+            s,
+            "{:<16} {:>5} {:>8}   {:>11} {:>11}   {:>11} {:>11}   {:>9}   {:>9}",
+            kind.as_str(),
+            sel.len(),
+            div,
+            f(p, |x| x.median),
+            f(p, |x| x.max),
+            f(a, |x| x.median),
+            f(a, |x| x.max),
+            f(rp, |x| x.median),
+            t.map_or("-".to_owned(), |x| format!("{:.3}", x.max)),
+        );
+    }
+    s
+}
+
+// ---------------------------------------------------------------------------------------------
+// The figure
+// ---------------------------------------------------------------------------------------------
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+
+/// The bundled font, the same file [`crate::plot`] uses.
+static FONT_TTF: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FONT: &str = "sans-serif";
+
+fn ensure_font() -> Result<(), String> {
+    use std::sync::OnceLock;
+    static OK: OnceLock<bool> = OnceLock::new();
+    if *OK.get_or_init(|| register_font(FONT, FontStyle::Normal, FONT_TTF).is_ok()) {
+        Ok(())
+    } else {
+        Err("the bundled font assets/DejaVuSans.ttf could not be loaded".into())
+    }
+}
+
+const COLORS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+
+type PanelValue = fn(&SweepRow) -> f64;
+
+fn draw_sweep<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    rows: &[SweepRow],
+    scale: u32,
+) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let px = |v: u32| v * scale;
+    root.fill(&WHITE).map_err(err)?;
+    let runs = rows
+        .iter()
+        .map(|r| r.draw.run)
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    let (title, body) = root.split_vertically(px(56));
+    title
+        .draw(&Text::new(
+            format!(
+                "Monte-Carlo robustness: {runs} randomised runs (plant masses/inertias ×0.7–1.3, \
+                 disturbance 0–5 sin(3t + φ) rad/s², start ±0.3 rad)"
+            ),
+            (px(20) as i32, px(18) as i32),
+            (FONT, px(17) as f64).into_font(),
+        ))
+        .map_err(err)?;
+    let panels = body.split_evenly((1, 3));
+    let specs: [(&str, PanelValue); 3] = [
+        ("max position error, t ≥ 2 s (cm)", |r| r.max_pos_cm),
+        ("max orientation error, t ≥ 2 s (°)", |r| r.max_ang_deg),
+        ("peak |τ| (N·m)", |r| r.peak_tau),
+    ];
+    for (area, (label, value)) in panels.iter().zip(specs) {
+        let vals: Vec<f64> = rows
+            .iter()
+            .filter(|r| !r.diverged)
+            .map(value)
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .collect();
+        let (lo, hi) = vals
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(a, b), &v| (a.min(v), b.max(v)));
+        let (lo, hi) = if vals.is_empty() {
+            (1e-3, 1.0)
+        } else {
+            (lo / 1.6, hi * 1.6)
+        };
+        let mut chart = ChartBuilder::on(area)
+            .margin(px(12))
+            .caption(label, (FONT, px(15) as f64))
+            .x_label_area_size(px(46))
+            .y_label_area_size(px(70))
+            .build_cartesian_2d(0.0..2.0_f64, (lo..hi).log_scale())
+            .map_err(err)?;
+        let names: Vec<String> = ControllerKind::ALL
+            .iter()
+            .map(|k| {
+                let div = rows
+                    .iter()
+                    .filter(|r| r.controller == *k && r.diverged)
+                    .count();
+                if div > 0 {
+                    format!("{k} ({div} diverged)")
+                } else {
+                    k.to_string()
+                }
+            })
+            .collect();
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(3)
+            .x_label_formatter(&|x: &f64| {
+                let i = x.floor() as usize;
+                if (x - (i as f64 + 0.5)).abs() < 0.26 && i < 2 {
+                    names[i].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .y_label_formatter(&|y: &f64| format!("{y:.0e}"))
+            .label_style((FONT, px(12) as f64))
+            .light_line_style(RGBColor(240, 240, 240))
+            .bold_line_style(RGBColor(220, 220, 220))
+            .draw()
+            .map_err(err)?;
+        for (ci, kind) in ControllerKind::ALL.iter().enumerate() {
+            let c = COLORS[ci];
+            let xc = ci as f64 + 0.5;
+            let pts: Vec<(usize, f64)> = rows
+                .iter()
+                .filter(|r| r.controller == *kind && !r.diverged)
+                .map(|r| (r.draw.run, value(r)))
+                .filter(|(_, v)| v.is_finite() && *v > 0.0)
+                .collect();
+            if let Some(sp) = Spread::of(pts.iter().map(|p| p.1)) {
+                let (w, ww) = (0.28, 0.12);
+                chart
+                    .draw_series([
+                        Rectangle::new([(xc - w, sp.q1), (xc + w, sp.q3)], c.mix(0.15).filled()),
+                        Rectangle::new([(xc - w, sp.q1), (xc + w, sp.q3)], c.stroke_width(px(2))),
+                    ])
+                    .map_err(err)?;
+                chart
+                    .draw_series([
+                        PathElement::new(
+                            vec![(xc - w, sp.median), (xc + w, sp.median)],
+                            c.stroke_width(px(3)),
+                        ),
+                        PathElement::new(vec![(xc, sp.q3), (xc, sp.max)], c.stroke_width(px(1))),
+                        PathElement::new(vec![(xc, sp.q1), (xc, sp.min)], c.stroke_width(px(1))),
+                        PathElement::new(
+                            vec![(xc - ww, sp.max), (xc + ww, sp.max)],
+                            c.stroke_width(px(1)),
+                        ),
+                        PathElement::new(
+                            vec![(xc - ww, sp.min), (xc + ww, sp.min)],
+                            c.stroke_width(px(1)),
+                        ),
+                    ])
+                    .map_err(err)?;
+            }
+            // strip: deterministic jitter from the run index
+            chart
+                .draw_series(pts.iter().map(|&(run, v)| {
+                    let j = (SplitMix64::new(run as u64 * 7 + 3).uniform() - 0.5) * 0.4;
+                    Circle::new((xc + j, v), px(3), c.mix(0.55).filled())
+                }))
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Writes `sweep.png` and `sweep.svg` into `dir`: per panel (max position error, max
+/// orientation error for `t ≥ 2 s`, peak torque) a box (quartiles, median, extremes) and the
+/// runs as points, per controller, log scale. Returns the files written.
+pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, String> {
+    ensure_font()?;
+    let (w, h) = (1500_u32, 560_u32);
+    let png = dir.join("sweep.png");
+    {
+        let root = BitMapBackend::new(&png, (w, h)).into_drawing_area();
+        draw_sweep(&root, rows, 1).map_err(|e| format!("{}: {e}", png.display()))?;
+    }
+    let svg = dir.join("sweep.svg");
+    {
+        let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
+        draw_sweep(&root, rows, 1).map_err(|e| format!("{}: {e}", svg.display()))?;
+    }
+    Ok(vec![png, svg])
+}
