@@ -55,7 +55,7 @@ fn coriolis_block(inertia: &SpatialInertia, v: &Line) -> Matrix6<f64> {
 }
 
 /// The Coriolis matrix from the kinematics already in `data` (after
-/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)), for rates `qd`.
+/// [`forward_kinematics`]), for rates `qd`.
 ///
 /// # Panics
 ///

@@ -22,7 +22,7 @@ use crate::model::{rotation_matrix, Data, Model, SpatialInertia};
 use nalgebra::{DMatrix, Vector3};
 
 /// The mass matrix from the kinematics already in `data` (after
-/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)), O(n²).
+/// [`forward_kinematics`]), O(n²).
 pub fn crba_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
     data.ensure_inertias(model);
     let n = model.nq();

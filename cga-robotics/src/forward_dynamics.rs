@@ -77,7 +77,7 @@ pub(crate) fn cholesky_solve_in_place(l: &DMatrix<f64>, b: &mut DVector<f64>) {
 }
 
 /// Forward dynamics from the kinematics already in `data` (after
-/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)): the joint
+/// [`forward_kinematics`]): the joint
 /// accelerations `q̈` for rates `qd` and torques `tau`. Also leaves `M` in
 /// [`Data::mass_matrix`] and its Cholesky factor in [`Data::mass_matrix_cholesky`].
 ///

@@ -16,7 +16,7 @@ use crate::model::{Data, Model};
 use nalgebra::DVector;
 
 /// Generalised gravity from the kinematics already in `data` (after
-/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)).
+/// [`forward_kinematics`]).
 pub fn gravity_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DVector<f64> {
     let n = model.nq();
     let a = -model.gravity();

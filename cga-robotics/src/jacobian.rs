@@ -1,7 +1,7 @@
 //! Differential kinematics (the paper's eqs. 11–12) and the time derivatives of the Jacobians.
 //!
 //! With the axes in the current pose `S'_j` from
-//! [`forward_kinematics`](crate::forward_kinematics::forward_kinematics):
+//! [`forward_kinematics`]:
 //!
 //! * **point Jacobian** (eq. 11): column `j` is `X'_p · S'_j` (the symmetric inner product of
 //!   the conformal end-effector point and the axis, here a left contraction). Turning joint
@@ -25,7 +25,7 @@
 //!
 //! Time derivatives (given `q̇`): with the body twists `V_i` and axis rates
 //! `Ṡ'_j = S'_j × V_{j−1}` of
-//! [`forward_velocities`](crate::forward_kinematics::forward_velocities),
+//! [`forward_velocities`],
 //! `d/dt (X'_p · S'_j) = Ẋ'_p · S'_j + X'_p · Ṡ'_j` with `Ẋ'_p = X'_p · V_n`, and
 //! `d/dt α_j = L̇'_p × S'_j + L'_p × Ṡ'_j` with `L̇'_p = L'_p × V_n` (`×` the commutator).
 
@@ -37,7 +37,7 @@ use nalgebra::DMatrix;
 
 /// The point and line Jacobians (CGA columns), the geometric Jacobian, the z-axis Jacobian,
 /// from the kinematics already in `data` (call
-/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics) first). Returns the
+/// [`forward_kinematics`] first). Returns the
 /// geometric Jacobian.
 pub fn jacobians_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
     let n = model.nq();

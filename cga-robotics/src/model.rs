@@ -52,7 +52,7 @@
 use crate::cga::{up, Line, Motor, Point};
 use crate::chain::{Chain, ChainError, JointKind};
 use crate::urdf::UrdfError;
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Point3, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point3, Vector3};
 use std::path::Path;
 
 /// Standard gravity, m/s².
@@ -494,6 +494,17 @@ impl Data {
     /// The tool frame in the current pose, `(M_1⋯M_n) F_tool`.
     pub fn tool_frame(&self) -> Motor {
         self.tool_motor
+    }
+
+    /// The tool frame in the current pose as an isometry (its translation is the tool point,
+    /// its z axis the orientation line's direction).
+    pub fn tool_isometry(&self) -> Isometry3<f64> {
+        self.tool_motor.to_isometry()
+    }
+
+    /// The frame of body `i`'s link in the current pose as an isometry.
+    pub fn link_isometry(&self, model: &Model, i: usize) -> Isometry3<f64> {
+        self.link_frame(model, i).to_isometry()
     }
 
     /// The end-effector point `X'_p` (conformal).

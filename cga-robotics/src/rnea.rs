@@ -82,7 +82,7 @@ pub(crate) fn rnea_pass(
 }
 
 /// Inverse dynamics from the kinematics already in `data` (after
-/// [`forward_kinematics`](crate::forward_kinematics::forward_kinematics)): the torques
+/// [`forward_kinematics`]): the torques
 /// (forces for prismatic joints) `τ = M q̈ + C q̇ + g` that produce `qdd` at rates `qd`.
 ///
 /// # Panics

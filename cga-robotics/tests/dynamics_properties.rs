@@ -221,6 +221,45 @@ fn point_jacobian_is_n_cross_x_minus_a() {
 }
 
 #[test]
+fn frames_agree_with_points_and_lines() {
+    // the tool frame motor, the tool point and the orientation line are moved by the same
+    // partial product; the link frames' origins are the joint axes' points
+    let mut rng = Rng(0x2468_ace0_1357_9bdf);
+    for (name, model) in models() {
+        let mut d = Data::new(&model);
+        for _ in 0..10 {
+            let q = random_q(&model, &mut rng);
+            forward_kinematics(&model, &mut d, &q);
+            let tool = d.tool_isometry();
+            assert!(
+                (tool.translation.vector - d.tool_position()).norm() < 1e-14,
+                "{name}"
+            );
+            assert!(
+                (tool.rotation * Vector3::z() - d.tool_z_axis()).norm() < 1e-14,
+                "{name}"
+            );
+            for i in 0..model.nq() {
+                let frame = d.link_isometry(&model, i);
+                let (point, _) = cga_robotics::eval::joint_axis(&model, &d, i);
+                assert!(
+                    (frame.translation.vector - point.coords).norm() < 1e-14,
+                    "{name}"
+                );
+                // the motor's rotation is the rotation of the placement
+                let p = d.placements()[i].to_isometry();
+                assert!(
+                    (p * model.joint_frames()[i].to_isometry())
+                        .rotation
+                        .angle_to(&frame.rotation)
+                        < 1e-12
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn pose_jacobian_stacks_scaled_position_and_direction() {
     let model = Model::paper_arm();
     let mut d = Data::new(&model);
