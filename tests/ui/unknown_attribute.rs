@@ -1,0 +1,13 @@
+// A type takes doc comments and `#[versor]` only.
+ga::algebra! {
+    pub mod g3 {
+        basis = (3, 0, 0);
+        types {
+            /// A rotor.
+            #[rotor]
+            Rotor = [1, e12, e13, e23];
+        }
+    }
+}
+
+fn main() {}
