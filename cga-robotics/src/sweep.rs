@@ -348,6 +348,7 @@ pub fn sweep_table(rows: &[SweepRow]) -> String {
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
 
 /// The bundled font, the same file [`crate::plot`] uses.
@@ -361,6 +362,21 @@ fn ensure_font() -> Result<(), String> {
         Ok(())
     } else {
         Err("the bundled font assets/DejaVuSans.ttf could not be loaded".into())
+    }
+}
+
+/// A tick label with at most 3 significant digits, plain decimal from 1e-3 to 1e4.
+fn tick(y: f64) -> String {
+    let a = y.abs();
+    if y == 0.0 || !(1e-3..1e4).contains(&a) {
+        return format!("{y:.0e}");
+    }
+    let digits = (2 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{y:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
     }
 }
 
@@ -437,21 +453,26 @@ fn draw_sweep<DB: DrawingBackend>(
         chart
             .configure_mesh()
             .disable_x_mesh()
-            .x_labels(3)
-            .x_label_formatter(&|x: &f64| {
-                let i = x.floor() as usize;
-                if (x - (i as f64 + 0.5)).abs() < 0.26 && i < 2 {
-                    names[i].clone()
-                } else {
-                    String::new()
-                }
-            })
-            .y_label_formatter(&|y: &f64| format!("{y:.0e}"))
+            .x_labels(0)
+            .y_label_formatter(&|y: &f64| tick(*y))
             .label_style((FONT, px(12) as f64))
             .light_line_style(RGBColor(240, 240, 240))
             .bold_line_style(RGBColor(220, 220, 220))
             .draw()
             .map_err(err)?;
+        // the controller names under their boxes (root coordinates)
+        for (ci, name) in names.iter().enumerate() {
+            let (x, y) = chart.backend_coord(&(ci as f64 + 0.5, lo));
+            root.draw(&Text::new(
+                name.clone(),
+                (x, y + px(12) as i32),
+                (FONT, px(14) as f64)
+                    .into_font()
+                    .color(&COLORS[ci])
+                    .pos(Pos::new(HPos::Center, VPos::Top)),
+            ))
+            .map_err(err)?;
+        }
         for (ci, kind) in ControllerKind::ALL.iter().enumerate() {
             let c = COLORS[ci];
             let xc = ci as f64 + 0.5;
