@@ -607,8 +607,7 @@ impl Data {
         &self.gravity_torques
     }
 
-    /// `C(q, q̇) q̇` of the last [`coriolis_times_qd`](crate::coriolis::coriolis_times_qd)
-    /// or [`forward_dynamics`](crate::forward_dynamics::forward_dynamics).
+    /// `C(q, q̇) q̇` of the last [`coriolis_times_qd`](crate::coriolis::coriolis_times_qd).
     pub fn coriolis_times_qd(&self) -> &DVector<f64> {
         &self.coriolis_qd
     }
