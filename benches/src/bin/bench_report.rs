@@ -1,0 +1,465 @@
+//! Writes `BENCHMARKS.md` from the latest criterion results.
+//!
+//! Reads every `target/criterion/<group>/<variant>/new/estimates.json` (the median point
+//! estimate, in nanoseconds), and writes one table per group with each variant's median and
+//! its ratio to the group's typed variant, the goals, the machine, the date and the rustc
+//! version, the external Pinocchio figures beside the robotics rows, and the build-cost table
+//! of `benches/build_cost.sh` (`target/build-cost/build_cost.md`; kept from the previous
+//! `BENCHMARKS.md` when absent).
+//!
+//! `cargo bench -p ga-benches --features peers && cargo run -p ga-benches --bin bench_report`
+//! (`--criterion DIR` and `--out FILE` override the paths).
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+/// One measured variant.
+#[derive(Clone, Debug)]
+struct Estimate {
+    /// Median, ns.
+    median: f64,
+    /// Lower and upper bounds of the median's confidence interval, ns.
+    ci: (f64, f64),
+    /// When criterion wrote it (s since the epoch).
+    mtime: u64,
+}
+
+/// What each group measures, for the report.
+fn describe(group: &str) -> &'static str {
+    let base = group.trim_end_matches("_f32");
+    match base {
+        "motor_motor" => "CGA motor ∘ motor (G(4,1,0), null basis). hand: dual-quaternion product (48 mul). clifford: its 16-blade CGA `Motor` (orthonormal e4, e5 basis) `*`. nalgebra: `UnitDualQuaternion * UnitDualQuaternion`, `Isometry3 * Isometry3`.",
+        "motor_point" => "CGA motor → conformal point, `M >> X` (typed_euclidean: `down(M >> up(p))`). hand: precomputed rotation matrix + translation (9 mul); hand_dq: quaternion rotation + translation read from the dual quaternion per call. clifford: `Motor.sandwich(RoundPoint)`. nalgebra: `UnitDualQuaternion::transform_point`, `Isometry3 * Point3`.",
+        "motor_line" => "CGA motor → dual line (bivector), `M >> L`. hand: Plücker line `(R n, R m + t × R n)` with precomputed R, t. clifford: `Motor.sandwich(Dipole)` (its general bivector).",
+        "point_pair" => "Point pair `X ∧ Y` of two conformal points. hand: ten 2×2 determinants. clifford: `RoundPoint.wedge(RoundPoint)`.",
+        "line_outer" => "Direct line `X ∧ Y ∧ ei` by outer products (typed and dense: ei is a general `Point` value). hand: the six surviving 2×2 determinants (knows ei is constant). clifford: two wedges.",
+        "circle" => "Circle `X ∧ Y ∧ Z`. hand: determinant expansion. clifford: two wedges.",
+        "sphere" => "Sphere `W ∧ X ∧ Y ∧ Z`. hand: determinant expansion. clifford: three wedges.",
+        "rotor_rotor" => "Rotor ∘ rotor in G(3,0,0). hand: quaternion product (16 mul). clifford: euclidean dim3 `Rotor * Rotor`. nalgebra: `UnitQuaternion * UnitQuaternion`.",
+        "pga_motor_motor" => "PGA G(3,0,1) motor ∘ motor (algebra declared in the bench). hand: dual-quaternion product. clifford: its RGA-convention PGA `Motor::compose`. geometric_algebra: `ppga3d::Motor` geometric product (SIMD, f32 only).",
+        "pga_motor_point" => "PGA motor → point (trivector), `M >> P`. hand / hand_dq as for CGA. clifford: `Motor.transform(Point)` (antisandwich). geometric_algebra: `Motor.transformation(Point)` (f32 only).",
+        "batch_points" => "One motor applied to 1000 points in place. typed_action: `Motor::action()` (rotation matrix + translation) then `apply_all`; typed_sandwich: `down(M >> up(p))` per point; hand: precomputed matrix loop; nalgebra_iso: `Isometry3 * Point3` per point. Times are per 1000 points.",
+        _ if group.starts_with("robotics_") => "cga-robotics kinematics and dynamics (`Data` preallocated; every routine except `jacobians_from_fk` includes forward kinematics).",
+        _ => "",
+    }
+}
+
+/// Pinocchio 4.1 figures (C++, -O3 -march=native), measured outside this project on this kind
+/// of machine: (FK, Jacobian, CRBA, RNEA, ABA) in ns.
+fn pinocchio(group: &str) -> Option<[f64; 5]> {
+    match group {
+        "robotics_paper5" => Some([137.0, 247.0, 241.0, 569.0, 1180.0]),
+        "robotics_panda7" => Some([192.0, 340.0, 356.0, 786.0, 1659.0]),
+        _ => None,
+    }
+}
+
+fn pinocchio_row(variant: &str) -> Option<(usize, &'static str)> {
+    match variant {
+        "fk" => Some((0, "forwardKinematics")),
+        "jacobian" => Some((1, "computeJointJacobians")),
+        "crba" => Some((2, "crba")),
+        "rnea" => Some((3, "rnea")),
+        "forward_dynamics" => Some((4, "aba")),
+        _ => None,
+    }
+}
+
+fn read_estimate(path: &Path) -> Option<Estimate> {
+    let text = fs::read_to_string(path).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let m = &v["median"];
+    let mtime = fs::metadata(path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.duration_since(UNIX_EPOCH).ok())
+        .map_or(0, |d| d.as_secs());
+    Some(Estimate {
+        median: m["point_estimate"].as_f64()?,
+        ci: (
+            m["confidence_interval"]["lower_bound"].as_f64()?,
+            m["confidence_interval"]["upper_bound"].as_f64()?,
+        ),
+        mtime,
+    })
+}
+
+/// Every `<root>/<group>/<variant…>/new/estimates.json`.
+fn collect(root: &Path) -> BTreeMap<String, BTreeMap<String, Estimate>> {
+    let mut out: BTreeMap<String, BTreeMap<String, Estimate>> = BTreeMap::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        let Ok(entries) = fs::read_dir(&dir) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                if p.file_name().is_some_and(|n| n == "report") {
+                    continue;
+                }
+                let est = p.join("new").join("estimates.json");
+                if p.file_name().is_some_and(|n| n == "new") {
+                    continue;
+                }
+                if est.is_file() {
+                    let rel: Vec<String> = p
+                        .strip_prefix(root)
+                        .unwrap()
+                        .components()
+                        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                        .collect();
+                    if rel.len() >= 2 {
+                        if let Some(x) = read_estimate(&est) {
+                            out.entry(rel[0].clone())
+                                .or_default()
+                                .insert(rel[1..].join("/"), x);
+                        }
+                    }
+                }
+                stack.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn fmt_time(ns: f64) -> String {
+    if ns < 1e3 {
+        format!("{ns:.1} ns")
+    } else if ns < 1e6 {
+        format!("{:.2} µs", ns / 1e3)
+    } else {
+        format!("{:.2} ms", ns / 1e6)
+    }
+}
+
+/// The order of the rows: typed first, then dense, hand, the peers.
+fn rank(variant: &str) -> (u8, String) {
+    let r = if variant == "typed" {
+        0
+    } else if variant.starts_with("typed") {
+        1
+    } else if variant == "dense" {
+        2
+    } else if variant.starts_with("hand") {
+        3
+    } else {
+        4
+    };
+    (r, variant.to_string())
+}
+
+fn reference(variants: &BTreeMap<String, Estimate>) -> Option<(&str, f64)> {
+    let mut names: Vec<&String> = variants.keys().collect();
+    names.sort_by_key(|v| rank(v));
+    names
+        .into_iter()
+        .find(|v| v.starts_with("typed"))
+        .map(|v| (v.as_str(), variants[v].median))
+}
+
+/// `YYYY-MM-DD HH:MM UTC` of a Unix time (civil-from-days).
+fn utc(secs: u64) -> String {
+    let days = (secs / 86400) as i64;
+    let rem = secs % 86400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02} UTC",
+        rem / 3600,
+        (rem % 3600) / 60
+    )
+}
+
+fn command_output(cmd: &str, args: &[&str]) -> String {
+    Command::new(cmd)
+        .args(args)
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".into())
+}
+
+fn machine() -> String {
+    let cpuinfo = fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = cpuinfo
+        .lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split(':').nth(1))
+        .map_or("unknown CPU".to_string(), |s| s.trim().to_string());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let load = fs::read_to_string("/proc/loadavg")
+        .ok()
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "unknown".into());
+    format!("{model}, {cores} cores (load average when the report was written: {load})")
+}
+
+/// The "Build cost" section: the script's latest table, or the one already in `old`.
+fn build_cost(target: &Path, old: Option<&str>) -> String {
+    if let Ok(t) = fs::read_to_string(target.join("build-cost").join("build_cost.md")) {
+        return t.trim_end().to_string();
+    }
+    if let Some(old) = old {
+        if let Some(start) = old.find("## Build cost") {
+            let body = &old[start + "## Build cost".len()..];
+            let end = body.find("\n## ").unwrap_or(body.len());
+            return body[..end].trim().to_string();
+        }
+    }
+    "Not measured yet: run `benches/build_cost.sh` (add `--full` for the whole workspace).".into()
+}
+
+fn ratio_words(typed: f64, other: f64) -> String {
+    let r = other / typed;
+    if (r - 1.0).abs() < 0.005 {
+        "same".into()
+    } else if r > 1.0 {
+        format!("typed {r:.2}× faster")
+    } else {
+        format!("typed {:.2}× slower", 1.0 / r)
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    let mut target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let mut criterion_dir = None;
+    let mut out = root.join("BENCHMARKS.md");
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--criterion" => criterion_dir = args.next().map(PathBuf::from),
+            "--out" => out = args.next().map(PathBuf::from).expect("--out FILE"),
+            "--target" => target = args.next().map(PathBuf::from).expect("--target DIR"),
+            other => {
+                eprintln!("unknown argument {other}; usage: bench_report [--criterion DIR] [--target DIR] [--out FILE]");
+                std::process::exit(2);
+            }
+        }
+    }
+    let criterion_dir = criterion_dir.unwrap_or_else(|| target.join("criterion"));
+    let groups = collect(&criterion_dir);
+    if groups.is_empty() {
+        eprintln!(
+            "no criterion results under {}: run `cargo bench -p ga-benches --features peers` first",
+            criterion_dir.display()
+        );
+        std::process::exit(1);
+    }
+    let old = fs::read_to_string(&out).ok();
+    let newest = groups
+        .values()
+        .flat_map(|g| g.values().map(|e| e.mtime))
+        .max()
+        .unwrap_or(0);
+    let oldest = groups
+        .values()
+        .flat_map(|g| g.values().map(|e| e.mtime))
+        .min()
+        .unwrap_or(0);
+    let now = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+
+    let mut md = String::new();
+    let _ = writeln!(md, "# Benchmarks\n");
+    let _ = writeln!(
+        md,
+        "Generated by `cargo run -p ga-benches --bin bench_report` from the criterion results of \
+         `cargo bench -p ga-benches --features peers` (benches/benches/products.rs, \
+         benches/benches/robotics.rs). Do not edit by hand.\n"
+    );
+    let _ = writeln!(md, "- Machine: {}", machine());
+    let _ = writeln!(
+        md,
+        "- Measured: {} to {}; report written {}",
+        utc(oldest),
+        utc(newest),
+        utc(now)
+    );
+    let _ = writeln!(
+        md,
+        "- Compiler: {}",
+        command_output("rustc", &["--version"])
+    );
+    let _ = writeln!(
+        md,
+        "- Criterion 0.5, median of 30 samples (2 s measurement, 0.5 s warm-up), `bench` profile \
+         (opt-level 3, no `-C target-cpu`); inputs random but fixed, passed through `black_box`.\n"
+    );
+    let _ = writeln!(
+        md,
+        "Each table gives the median time of every variant, its 95 % interval, and `typed ÷ this` \
+         (the typed variant's time over this one's: below 1 the typed code is faster). Every \
+         variant is checked against the others before it is timed (same values after each \
+         peer's change of basis).\n"
+    );
+
+    // Goals.
+    let get = |g: &str, v: &str| groups.get(g).and_then(|g| g.get(v)).map(|e| e.median);
+    let _ = writeln!(md, "## Goals\n");
+    let _ = writeln!(md, "| Goal | Measured | Status |");
+    let _ = writeln!(md, "| --- | --- | --- |");
+    match (get("motor_motor", "typed"), get("motor_motor", "hand")) {
+        (Some(t), Some(h)) => {
+            let _ = writeln!(
+                md,
+                "| typed motor∘motor within 1.2× of the hand-written dual-quaternion product | typed {} / hand {} = {:.2}× | {} |",
+                fmt_time(t),
+                fmt_time(h),
+                t / h,
+                if t / h <= 1.2 { "met" } else { "**missed**" }
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                md,
+                "| typed motor∘motor within 1.2× of hand | not measured | — |"
+            );
+        }
+    }
+    match (get("motor_motor", "typed"), get("motor_motor", "clifford")) {
+        (Some(t), Some(c)) => {
+            let _ = writeln!(
+                md,
+                "| typed motor∘motor ≥ 25× faster than clifford's CGA motor | clifford {} / typed {} = {:.1}× | {} |",
+                fmt_time(c),
+                fmt_time(t),
+                c / t,
+                if c / t >= 25.0 { "met" } else { "**missed**" }
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                md,
+                "| typed motor∘motor ≥ 25× faster than clifford's CGA motor | not measured (run with `--features peers`) | — |"
+            );
+        }
+    }
+    if let (Some(t), Some(n)) = (
+        get("batch_points", "typed_action"),
+        get("batch_points", "nalgebra_iso"),
+    ) {
+        let _ = writeln!(
+            md,
+            "| (for reference) batch motor→1000 points: `action()` + `apply_all` vs nalgebra `Isometry3 * Point3` | typed {} / nalgebra {} = {:.2}× | {} |",
+            fmt_time(t),
+            fmt_time(n),
+            t / n,
+            ratio_words(t, n)
+        );
+    }
+    let _ = writeln!(md);
+
+    // Products, then robotics.
+    let mut names: Vec<&String> = groups.keys().collect();
+    names.sort_by_key(|g| (g.starts_with("robotics_"), g.to_string()));
+    let mut heading_robotics = false;
+    let _ = writeln!(md, "## Products\n");
+    for name in names {
+        let variants = &groups[name];
+        if name.starts_with("robotics_") && !heading_robotics {
+            heading_robotics = true;
+            let _ = writeln!(md, "## Robotics\n");
+            let _ = writeln!(
+                md,
+                "The Pinocchio column is an **external** figure (Pinocchio 4.1, C++ -O3 \
+                 -march=native, measured outside this project on this kind of machine), listed \
+                 beside the same-run figures, not a same-run ratio. cga-robotics' forward dynamics \
+                 is CRBA + Newton–Euler + Cholesky, Pinocchio's row is ABA.\n"
+            );
+        }
+        let stale =
+            newest.saturating_sub(variants.values().map(|e| e.mtime).max().unwrap_or(0)) > 86_400;
+        let _ = writeln!(
+            md,
+            "### `{name}`{}\n",
+            if stale {
+                " (stale: older than the rest by more than a day)"
+            } else {
+                ""
+            }
+        );
+        let d = describe(name);
+        if !d.is_empty() {
+            let _ = writeln!(
+                md,
+                "{d}{}\n",
+                if name.ends_with("_f32") { " (f32)" } else { "" }
+            );
+        }
+        let mut rows: Vec<(&String, &Estimate)> = variants.iter().collect();
+        rows.sort_by_key(|(v, _)| rank(v));
+        let reference = reference(variants);
+        let anchors = pinocchio(name);
+        let mut header = "| Variant | Median | 95 % interval |".to_string();
+        let mut sep = "| --- | ---: | ---: |".to_string();
+        if reference.is_some() {
+            header.push_str(" typed ÷ this | Reading |");
+            sep.push_str(" ---: | --- |");
+        }
+        if anchors.is_some() {
+            header.push_str(" Pinocchio 4.1 (external) |");
+            sep.push_str(" ---: |");
+        }
+        let _ = writeln!(md, "{header}\n{sep}");
+        for (v, e) in rows {
+            let mut row = format!(
+                "| {v} | {} | {} – {} |",
+                fmt_time(e.median),
+                fmt_time(e.ci.0),
+                fmt_time(e.ci.1)
+            );
+            if let Some((rname, t)) = reference {
+                if v == rname {
+                    row.push_str(" 1 | (reference) |");
+                } else {
+                    let _ = write!(row, " {:.3} | {} |", t / e.median, ratio_words(t, e.median));
+                }
+            }
+            if let Some(a) = anchors {
+                match pinocchio_row(v) {
+                    Some((i, f)) => {
+                        let _ = write!(row, " {} (`{f}`) |", fmt_time(a[i]));
+                    }
+                    None => row.push_str(" |"),
+                }
+            }
+            let _ = writeln!(md, "{row}");
+        }
+        let _ = writeln!(md);
+    }
+
+    let _ = writeln!(md, "## Build cost\n");
+    let _ = writeln!(md, "{}\n", build_cost(&target, old.as_deref()));
+    let _ = writeln!(
+        md,
+        "(`benches/build_cost.sh [--full]`: a scratch crate under target/ holding only \
+         cga-robotics' conformal `algebra!` declaration, rebuilt after a touch with its \
+         dependencies already built; the expansion through `RUSTC_BOOTSTRAP=1 cargo rustc -- \
+         -Zunpretty=expanded` and rustfmt; `--full` builds the workspace into a fresh target \
+         directory.)"
+    );
+
+    fs::write(&out, md).unwrap_or_else(|e| panic!("writing {}: {e}", out.display()));
+    eprintln!("wrote {} ({} groups)", out.display(), groups.len());
+}
