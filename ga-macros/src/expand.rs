@@ -632,7 +632,9 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
                         }
                     }
                 }
-                b_beta.retain(|_, p| !p.is_zero());
+                // Only the grade-2 part of `B β` enters the split: its grade-4 part is the
+                // commutator `B × β`, which vanishes because `B` commutes with `B²`.
+                b_beta.retain(|m, p| !p.is_zero() && blade::grade(*m) == 2);
                 if beta_sq.keys().any(|m| *m != 0) || b_beta.keys().any(|m| !t.masks.contains(m)) {
                     return out;
                 }
@@ -665,13 +667,16 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
                     .iter()
                     .map(|b| {
                         let expr = if b.mask == 0 {
-                            "c1 * c2".to_string()
+                            "c1c2".to_string()
                         } else if let Some(x) = t.blades.iter().position(|s| s.mask == b.mask) {
                             let sign = if t.blades[x].sign == b.sign { "" } else { "-" };
-                            format!("{sign}(s1 * c2 * (f1 * self.{f} - f2 * bb{x}) + c1 * s2 * (self.{f} - (f1 * self.{f} - f2 * bb{x})))", f = t.blades[x].field)
+                            format!(
+                                "{sign}(p * self.{f} + q * half * bb{x})",
+                                f = t.blades[x].field
+                            )
                         } else if let Some(j) = beta_masks.iter().position(|m| *m == b.mask) {
                             let sign = if b.sign < 0 { "-" } else { "" };
-                            format!("{sign}s1 * s2 * half * beta{j}")
+                            format!("{sign}s1s2 * half * beta{j}")
                         } else {
                             "z".to_string()
                         };
@@ -694,18 +699,27 @@ impl<T: {k}::Scalar + {k}::approx::RelativeEq<Epsilon = T>> {k}::approx::Relativ
         {bb_lets}
         let disc = (alpha * alpha - beta_sq).max(z).sqrt();
         let scale = alpha.abs() + beta_sq.abs().sqrt();
-        let (l1, l2, f1, f2) = if disc > T::epsilon().sqrt() * scale {{
-            let l1 = (alpha + disc) * half;
-            let l2 = (alpha - disc) * half;
-            // B₁ = (λ₁ B − B β / 2) / (λ₁ − λ₂)
-            (l1, l2, l1 / (l1 - l2), half / (l1 - l2))
+        // λ₁,₂ = m ± h. exp(B) = c₁c₂ + P B + Q (B β)/2 + s₁s₂ β/2 with
+        // P = m D + (s₁c₂ + c₁s₂)/2, Q = −D, D = (s₁c₂ − c₁s₂)/(λ₁ − λ₂).
+        let m = alpha * half;
+        let h = disc * half;
+        let (c1c2, s1s2, p, q) = if h > T::epsilon().cbrt() * scale {{
+            let (c1, s1) = {k}::exp_coefficients(m + h);
+            let (c2, s2) = {k}::exp_coefficients(m - h);
+            let d = (s1 * c2 - c1 * s2) / (h + h);
+            (c1 * c2, s1 * s2, m * d + (s1 * c2 + c1 * s2) * half, -d)
         }} else {{
-            // Equal invariants: B₁ = B₂ = B/2 in the formula below gives
-            // exp(B) = c² + c s B + s² β/2 exactly.
-            (alpha * half, alpha * half, half, z)
+            // Nearly equal invariants: D → s′(m) c − s c′(m), with c′ = s/2 and
+            // s′ = (s − c)/(−2m) (its series near 0); error O(h²).
+            let (c, s) = {k}::exp_coefficients(m);
+            let ds = if m.abs() > T::epsilon().sqrt().sqrt() {{
+                (s - c) / (-(m + m))
+            }} else {{
+                T::from_ratio(1, 6) + m * T::from_ratio(1, 60) + m * m * T::from_ratio(1, 1680)
+            }};
+            let d = ds * c - s * s * half;
+            (c * c, s * s, m * d + s * c, -d)
         }};
-        let (c1, s1) = {k}::exp_coefficients(l1);
-        let (c2, s2) = {k}::exp_coefficients(l2);
         {tname} {{ {fields} }}
     }}"#,
                     tname = target.name,
