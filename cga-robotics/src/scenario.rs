@@ -479,8 +479,9 @@ pub enum ConfigError {
     /// The robot could not be loaded.
     #[error("config field `robot`: {0}")]
     Robot(#[from] ModelError),
-    /// The inverse kinematics of the start failed.
-    #[error("config field `initial.ik_seed`: {0}")]
+    /// The inverse kinematics of the start failed (unreachable reference at `t = 0`, or a
+    /// bad seed).
+    #[error("config field `initial.ik_seed`: the inverse kinematics of the reference at t = 0 failed: {0}")]
     Ik(#[from] IkError),
 }
 

@@ -5,7 +5,7 @@
 //!
 //! The state `x1` of the paper is the **pose vector** (6 entries): the tool point `x'_p` in
 //! **centimetres** and the unit direction of the orientation line `L'_p` (the tool z axis),
-//! both from [`forward_kinematics`](crate::forward_kinematics::forward_kinematics). Its
+//! both from [`forward_kinematics`](crate::forward_kinematics::forward_kinematics()). Its
 //! Jacobian is the 6×n [pose Jacobian](crate::jacobian::pose_jacobian) with the position rows
 //! scaled by [`POSITION_SCALE`] (metres → cm). For the paper's 5-DOF arm it has rank 5: the
 //! direction is a unit vector, so only two of its three rates are independent.
@@ -25,8 +25,9 @@
 //!   reference direction is normalised ([`Reference::direction_unit`]): `(0, 1, −1)/√2`.
 //! * **The initial state** is not given, and `q = 0` is singular (axes 1, 3, 5 coincide), so
 //!   the paper cannot have started there with `J⁻¹`. The scenario starts at the exact inverse
-//!   kinematics solution of the reference at `t = 0` ([`pose_ik`]) plus `0.2·(1, −1, 1, −1, 1)`
-//!   rad: about 12 cm and 34° off.
+//!   kinematics solution of the reference at `t = 0` ([`pose_ik`], from `model.md`'s seed
+//!   [`PAPER_IK_SEED_DEG`]) plus `0.2·(1, −1, 1, −1, 1)` rad, i.e.
+//!   (10.731, 76.967, 14.432, 83.152, 57.027)°: about 12.2 cm and 33.6° off.
 //! * `f = −M⁻¹(C x3 + g)` uses the full Coriolis matrix (the paper's `C = Vᵀ m V̇` misses the
 //!   rotational part) and the full mass matrix; `τ = M(u0 + u1)` with `u0 = −f + δJ` is
 //!   computed as `τ = M(δJ + u1) + C q̇ + g` (Newton–Euler for `C q̇ + g`), so `M⁻¹` is never
@@ -59,9 +60,11 @@ pub use computed_torque::{ComputedTorquePd, PdGains};
 
 use crate::forward_dynamics::{cholesky_in_place, cholesky_solve_in_place};
 use crate::forward_kinematics::forward_kinematics;
+pub use crate::ik::IkError;
+use crate::ik::{IkConfig, IkSolver, IkTarget};
 use crate::jacobian::{jacobians_from_kinematics, pose_jacobian};
 use crate::model::{Data, Model};
-use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Unit, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// Metres → the pose's position unit (centimetres, as in the paper).
@@ -348,67 +351,15 @@ impl PoseKinematics {
     }
 }
 
-/// Why [`pose_ik`] failed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum IkError {
-    /// The seed has the wrong length or is not finite.
-    #[error("the IK seed must have {expected} finite entries, got {got:?}")]
-    BadSeed {
-        /// The number of joints.
-        expected: usize,
-        /// The seed given.
-        got: Vec<f64>,
-    },
-    /// Newton's method did not reach the tolerance (unreachable pose or bad seed).
-    #[error(
-        "inverse kinematics did not converge: pose error {residual:e} after {iterations} \
-         iterations (is the reference reachable? try another seed)"
-    )]
-    NoConvergence {
-        /// The pose residual `|x1(q) − x1,ref|` (cm and unit-direction entries).
-        residual: f64,
-        /// Iterations done.
-        iterations: usize,
-    },
-}
-
-/// Inverse kinematics of a pose (tool point in cm, unit tool direction) by damped
-/// Gauss–Newton from `seed`: `q ← q − J⁺ (x1(q) − target)` until the residual is below
-/// `1e-10` (at most 200 iterations, step length limited to 0.5 rad).
+/// Inverse kinematics of a pose given as the controller sees it (tool point in cm, unit tool
+/// direction) from `seed`: [`crate::ik`]'s damped least squares (within the joint limits) to
+/// `1e-10` m and rad.
 pub fn pose_ik(model: &Model, target: &[f64; 6], seed: &[f64]) -> Result<Vec<f64>, IkError> {
-    let n = model.nq();
-    if seed.len() != n || !seed.iter().all(|v| v.is_finite()) {
-        return Err(IkError::BadSeed {
-            expected: n,
-            got: seed.to_vec(),
-        });
-    }
-    let mut kin = PoseKinematics::new(model, 1e-9);
-    let mut q = seed.to_vec();
-    let mut dq = DVector::zeros(n);
-    let target = Vector6::from(*target);
-    let mut residual = f64::INFINITY;
-    for it in 0..200 {
-        kin.update(&q);
-        let e = kin.pose - target;
-        residual = e.norm();
-        if residual < 1e-10 {
-            return Ok(q);
-        }
-        kin.pinv_apply(&e, &mut dq);
-        let step = dq.amax();
-        let scale = if step > 0.5 { 0.5 / step } else { 1.0 };
-        for i in 0..n {
-            q[i] -= scale * dq[i];
-        }
-        if it == 199 {
-            break;
-        }
-    }
-    Err(IkError::NoConvergence {
-        residual,
-        iterations: 200,
-    })
+    let position = Vector3::new(target[0], target[1], target[2]) / POSITION_SCALE;
+    let direction = Vector3::new(target[3], target[4], target[5]);
+    let direction = Unit::try_new(direction, 1e-12).ok_or(IkError::NonFinite("target"))?;
+    let mut solver = IkSolver::new(model, IkConfig::default());
+    Ok(solver.solve(&IkTarget::pose(position, direction), seed)?.q)
 }
 
 /// The IK seed of `model.md` for the paper's arm: (−0.728, 88.426, 2.973, 94.612, 45.567)°
