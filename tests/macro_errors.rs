@@ -10,7 +10,7 @@ fn macro_errors() {
     t.compile_fail("tests/ui/*.rs");
 }
 
-/// Bug in ga-macros (`expand.rs`, `exp_log`): no `exp` is generated for a general
+/// Regression test of a bug found here (fixed): no `exp` was generated for a general
 /// bivector type of a 5-dimensional algebra (the conformal `PointPair`, all ten
 /// bivectors). The check that `B β` stays in the type's blades (`b_beta`) treats
 /// `β = ⟨B²⟩₄` as independent symbols, so the grade-4 part of `B β` looks non-zero;
@@ -18,7 +18,6 @@ fn macro_errors() {
 /// commutator part of a bivector times a 4-vector is its grade-4 part). Fix: keep
 /// only the grade-2 part of `B β` (or substitute β's polynomial before the check).
 #[test]
-#[ignore = "bug: ga-macros generates no exp() for the general conformal bivector (PointPair)"]
 fn point_pair_exp() {
     let t = trybuild::TestCases::new();
     t.pass("tests/ui/pass/point_pair_exp.rs");

@@ -718,7 +718,8 @@ fn exp_of_log() {
     eprintln!("exp(log R): {} cases", n + 1);
 }
 
-/// Bug in ga-macros (`expand.rs`, `exp_log`, the invariant-decomposition `exp`):
+/// Regression test of a bug found here (fixed with divided differences) in the
+/// invariant-decomposition `exp`:
 /// when the two invariants are close but not equal (`disc ≤ √ε · scale`), `exp`
 /// switches to the equal-invariants formula, whose error is first order in their
 /// difference: `exp(e12 + (1 + δ) e34)` is off by ≈ 0.27 δ (2.7e-10 at δ = 1e-9,
@@ -728,7 +729,6 @@ fn exp_of_log() {
 /// divided differences `(s₁c₂λ₁ − c₁s₂λ₂)/(λ₁ − λ₂)` and `(s₁c₂ − c₁s₂)/(λ₁ − λ₂)`
 /// (the coefficients of `B` and `Bβ/2`) with a series when `λ₁ ≈ λ₂`.
 #[test]
-#[ignore = "bug: ga-macros exp() loses accuracy (error ~0.27·δ) for nearly isoclinic bivectors"]
 fn exp_nearly_isoclinic() {
     let mut rng = Rng::new(0x3061);
     for d in [1e-8, 1e-9, 1e-10, 1e-12] {
