@@ -792,18 +792,20 @@ impl Scenario {
             check_vec("initial.q", q, n)?;
             q.clone()
         } else {
-            let seed = init.ik_seed.get_or_insert_with(|| {
-                if config.robot == RobotSpec::PaperArm {
-                    PAPER_IK_SEED_DEG.iter().map(|d| d.to_radians()).collect()
-                } else {
-                    vec![0.0; n]
-                }
-            });
-            check_vec("initial.ik_seed", seed, n)?;
             let offset = init.offset.get_or_insert_with(|| paper_offset(n));
             check_vec("initial.offset", offset, n)?;
-            let r = config_reference(&config.reference).eval(0.0);
-            let mut q = pose_ik(&model, &r.x.into(), seed)?;
+            let target: [f64; 6] = config_reference(&config.reference).eval(0.0).x.into();
+            let mut q = match &init.ik_seed {
+                Some(seed) => {
+                    check_vec("initial.ik_seed", seed, n)?;
+                    pose_ik(&model, &target, seed)?
+                }
+                None => {
+                    let (seed, q) = default_start_ik(&model, &target, &config.robot)?;
+                    init.ik_seed = Some(seed);
+                    q
+                }
+            };
             for (qi, oi) in q.iter_mut().zip(offset.iter()) {
                 *qi += oi;
             }
@@ -939,6 +941,45 @@ impl Scenario {
         }
         s
     }
+}
+
+/// The IK of the reference at `t = 0` without a given seed: `model.md`'s seed for the paper
+/// arm; otherwise zeros nudged off the `q = 0` singularity, then up to 32 deterministic
+/// pseudo-random seeds within the joint limits (±π where unlimited). Returns the seed that
+/// worked (written back into the effective configuration) and the solution.
+fn default_start_ik(
+    model: &Model,
+    target: &[f64; 6],
+    robot: &RobotSpec,
+) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
+    if *robot == RobotSpec::PaperArm {
+        let seed: Vec<f64> = PAPER_IK_SEED_DEG.iter().map(|d| d.to_radians()).collect();
+        let q = pose_ik(model, target, &seed)?;
+        return Ok((seed, q));
+    }
+    let mut rng = crate::simulation::SplitMix64::new(0x5EED);
+    let mut first_err = None;
+    for attempt in 0..33 {
+        let seed: Vec<f64> = model
+            .position_limits()
+            .iter()
+            .map(|&(lo, hi)| {
+                let (lo, hi) = (lo.max(-std::f64::consts::PI), hi.min(std::f64::consts::PI));
+                if attempt == 0 {
+                    0.1_f64.clamp(lo, hi)
+                } else {
+                    rng.uniform_in(lo, hi)
+                }
+            })
+            .collect();
+        match pose_ik(model, target, &seed) {
+            Ok(q) => return Ok((seed, q)),
+            Err(e) => {
+                first_err.get_or_insert(e);
+            }
+        }
+    }
+    Err(first_err.expect("at least one attempt").into())
 }
 
 fn config_reference(r: &ReferenceConfig) -> Reference {
