@@ -2,9 +2,8 @@
 //! [module documentation](super) says).
 
 use super::{Controller, PoseKinematics, Reference, ReferenceSample, StepInfo};
-use crate::crba::crba_from_kinematics;
 use crate::model::{check_len, Model};
-use crate::rnea::nonlinear_effects_from_kinematics;
+use crate::rnea::rnea_from_kinematics;
 use nalgebra::{DVector, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -66,7 +65,6 @@ pub struct SuperTwistingController {
     s: DVector<f64>,
     mu: DVector<f64>,
     u: DVector<f64>,
-    h: DVector<f64>,
     tau: DVector<f64>,
 }
 
@@ -85,7 +83,6 @@ impl SuperTwistingController {
             s: DVector::zeros(n),
             mu: DVector::zeros(n),
             u: DVector::zeros(n),
-            h: DVector::zeros(n),
             tau: DVector::zeros(n),
         }
     }
@@ -108,11 +105,6 @@ impl SuperTwistingController {
     /// The known part `δJ` of `ẋ3,ref` of the last step.
     pub fn delta_j(&self) -> &[f64] {
         self.delta_j.as_slice()
-    }
-
-    /// The mass matrix of the nominal model at the last step's `q`.
-    pub fn mass_matrix(&self) -> &nalgebra::DMatrix<f64> {
-        self.kin.data.mass_matrix()
     }
 }
 
@@ -162,13 +154,9 @@ impl Controller for SuperTwistingController {
             let u1 = -g.sigma * s.abs().powf(g.rho) * sign(s) + self.mu[i];
             self.u[i] = self.delta_j[i] + u1;
         }
-        // τ = M(u0 + u1) = M(δJ + u1) + C q̇ + g (eq. 25)
-        let model = &self.kin.model;
-        crba_from_kinematics(model, &mut self.kin.data);
-        nonlinear_effects_from_kinematics(model, &mut self.kin.data, qd, &mut self.h);
-        self.tau.copy_from(&self.h);
-        self.tau
-            .gemv(1.0, self.kin.data.mass_matrix(), &self.u, 1.0);
+        // τ = M(u0 + u1) = M(δJ + u1) + C q̇ + g (eq. 25): inverse dynamics at q̈ = δJ + u1
+        let tau = rnea_from_kinematics(&self.kin.model, &mut self.kin.data, qd, self.u.as_slice());
+        self.tau.copy_from(tau);
         for i in 0..n {
             self.mu[i] -= g.big_sigma * sign(self.s[i]) * dt;
         }

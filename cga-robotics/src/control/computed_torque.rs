@@ -2,10 +2,9 @@
 //! compared with.
 
 use super::{Controller, PoseKinematics, Reference, StepInfo, POSITION_SCALE};
-use crate::crba::crba_from_kinematics;
 use crate::jacobian::{jacobian_time_derivatives, pose_jacobian_dot};
 use crate::model::{check_len, Model};
-use crate::rnea::nonlinear_effects_from_kinematics;
+use crate::rnea::rnea_from_kinematics;
 use nalgebra::{DVector, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -48,7 +47,6 @@ pub struct ComputedTorquePd {
     qd_ref: DVector<f64>,
     s: DVector<f64>,
     zeros: DVector<f64>,
-    h: DVector<f64>,
     tau: DVector<f64>,
 }
 
@@ -65,7 +63,6 @@ impl ComputedTorquePd {
             qd_ref: DVector::zeros(n),
             s: DVector::zeros(n),
             zeros: DVector::zeros(n),
-            h: DVector::zeros(n),
             tau: DVector::zeros(n),
         }
     }
@@ -117,12 +114,14 @@ impl Controller for ComputedTorquePd {
         for ((s, &v), &v_ref) in self.s.iter_mut().zip(qd).zip(self.qd_ref.iter()) {
             *s = v - v_ref;
         }
-        let model = &self.kin.model;
-        crba_from_kinematics(model, &mut self.kin.data);
-        nonlinear_effects_from_kinematics(model, &mut self.kin.data, qd, &mut self.h);
-        self.tau.copy_from(&self.h);
-        self.tau
-            .gemv(1.0, self.kin.data.mass_matrix(), &self.qdd_ref, 1.0);
+        // τ = M q̈_ref + C q̇ + g: inverse dynamics
+        let tau = rnea_from_kinematics(
+            &self.kin.model,
+            &mut self.kin.data,
+            qd,
+            self.qdd_ref.as_slice(),
+        );
+        self.tau.copy_from(tau);
         self.tau.as_slice()
     }
 

@@ -30,8 +30,9 @@
 //!   (10.731, 76.967, 14.432, 83.152, 57.027)°: about 12.2 cm and 33.6° off.
 //! * `f = −M⁻¹(C x3 + g)` uses the full Coriolis matrix (the paper's `C = Vᵀ m V̇` misses the
 //!   rotational part) and the full mass matrix; `τ = M(u0 + u1)` with `u0 = −f + δJ` is
-//!   computed as `τ = M(δJ + u1) + C q̇ + g` (Newton–Euler for `C q̇ + g`), so `M⁻¹` is never
-//!   needed.
+//!   `τ = M(δJ + u1) + C q̇ + g`, computed in one Newton–Euler pass
+//!   ([`rnea`](crate::rnea::rnea_from_kinematics) at `q̈ = δJ + u1`): neither `M` nor `M⁻¹`
+//!   is formed.
 //!
 //! # The super-twisting law ([`SuperTwistingController`])
 //!
