@@ -621,10 +621,11 @@ impl ScenarioConfig {
                 ),
             ));
         }
-        if self.duration / self.control_period > 1e8 {
+        if self.duration / self.control_period > 1e7 {
             return Err(invalid(
                 "duration",
-                "more than 1e8 controller steps: lengthen control_period or shorten duration",
+                "more than 1e7 controller steps (the record would not fit in memory): \
+                 lengthen control_period or shorten duration",
             ));
         }
         let st = &self.super_twisting;
@@ -916,13 +917,16 @@ impl Scenario {
             .map(|q| format!("{:.3}", q.to_degrees()))
             .collect();
         let mut s = format!(
-            "controller: {}; robot: {robot}; {} s at {} Hz, plant step {} s ({:?})\n\
+            "controller: {}; robot: {robot}; {} s at {} Hz, plant step {} s ({})\n\
              q(0) = ({})°",
             self.config.controller,
             self.config.duration,
             1.0 / self.config.control_period,
             self.options.control_period / self.options.substeps() as f64,
-            self.config.integrator,
+            match self.config.integrator {
+                Integrator::Rk4 => "RK4",
+                Integrator::Euler => "explicit Euler",
+            },
             q0.join(", ")
         );
         let m = &self.config.mismatch;
@@ -935,8 +939,14 @@ impl Scenario {
         let d = &self.config.disturbance;
         if d.kind != crate::simulation::DisturbanceKind::None && d.amplitude != 0.0 {
             s += &format!(
-                "\ndisturbance ({:?}): {} sin({} t + {})",
-                d.kind, d.amplitude, d.frequency, d.phase
+                "\ndisturbance ({}): {} sin({} t + {}) on every joint",
+                match d.kind {
+                    crate::simulation::DisturbanceKind::Torque => "joint torque, N·m",
+                    _ => "joint acceleration, rad/s²",
+                },
+                d.amplitude,
+                d.frequency,
+                d.phase
             );
         }
         s

@@ -281,10 +281,10 @@ impl SimulationOptions {
                 ),
             });
         }
-        if self.duration / self.control_period > 1e8 {
+        if self.duration / self.control_period > 1e7 {
             return Err(SimulationError::Invalid {
                 field: "duration",
-                message: "more than 1e8 controller steps".into(),
+                message: "more than 1e7 controller steps".into(),
             });
         }
         let d = &self.disturbance;

@@ -286,6 +286,9 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
             args.duration
         )));
     }
+    if args.runs == 0 {
+        return Err(CliError::new("--runs must be at least 1"));
+    }
     if args.seed > i64::MAX as u64 {
         return Err(CliError::new("--seed must be below 2^63"));
     }
