@@ -259,20 +259,28 @@ fn run_simulate(args: &SimulateArgs) -> Result<(), CliError> {
     let wall = start.elapsed();
     let outputs = write_outputs(&args.out, &scenario, &record, !args.no_figures)
         .map_err(|e| CliError::new(e.to_string()))?;
-    println!("{}", scenario.describe());
-    println!("{}", outputs.summary);
-    println!(
-        "simulation: {:.1} ms of wall time for {} s simulated ({} controller steps)",
+    print_text(&format!(
+        "{}\n{}\nsimulation: {:.1} ms of wall time for {} s simulated ({} controller steps)\n\
+         wrote {} files into {}\n",
+        scenario.describe(),
+        outputs.summary,
         wall.as_secs_f64() * 1e3,
         scenario.config.duration,
-        record.len()
-    );
-    println!(
-        "wrote {} files into {}",
+        record.len(),
         outputs.files.len(),
         args.out.display()
-    );
-    Ok(())
+    ))
+}
+
+/// Prints to standard output; a closed pipe (e.g. `| head`) is not an error.
+fn print_text(text: &str) -> Result<(), CliError> {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::new(format!("cannot write the output: {e}"))),
+    }
 }
 
 fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
@@ -321,9 +329,9 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
     write_sweep_csv(&csv, &rows)
         .map_err(|e| CliError::new(format!("cannot write `{}`: {e}", csv.display())))?;
     let figs = write_sweep_plot(&args.out, &rows).map_err(CliError::new)?;
-    print!("{}", sweep_table(&rows));
-    println!(
-        "{} simulations of {} s in {:.1} s of wall time; wrote {} and {}",
+    print_text(&format!(
+        "{}{} simulations of {} s in {:.1} s of wall time; wrote {} and {}\n",
+        sweep_table(&rows),
         rows.len(),
         args.duration,
         wall.as_secs_f64(),
@@ -332,8 +340,7 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
             .map(|p| p.display().to_string())
             .collect::<Vec<_>>()
             .join(", ")
-    );
-    Ok(())
+    ))
 }
 
 fn main() -> ExitCode {
