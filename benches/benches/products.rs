@@ -23,7 +23,7 @@ use cga_robotics::cga;
 #[cfg(feature = "peers")]
 use cga_robotics::cga::orthonormal;
 use criterion::measurement::WallTime;
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkGroup, Criterion};
+use criterion::{black_box, criterion_group, BenchmarkGroup, Criterion};
 use nalgebra as na;
 use std::time::Duration;
 
@@ -1313,4 +1313,203 @@ criterion_group! {
         .sample_size(30);
     targets = motor_motor, motor_point, motor_line, constructions, rotor_rotor, pga_products, batch_points
 }
-criterion_main!(benches);
+
+// ---------------------------------------------------------------------------------------------
+// Paired A/B ratios
+// ---------------------------------------------------------------------------------------------
+
+/// Alternates short blocks of `a` and `b` (`iters` calls each, the order swapped every
+/// round) and returns the per-call medians and the median and quartiles of the per-round
+/// ratios `t_a / t_b`: a ratio that load drifting on a shared machine mostly cancels, unlike
+/// two criterion runs taken seconds apart.
+fn paired(iters: u32, rounds: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> [f64; 5] {
+    use std::time::Instant;
+    let time = |f: &mut dyn FnMut()| {
+        let t0 = Instant::now();
+        for _ in 0..iters {
+            f();
+        }
+        t0.elapsed().as_secs_f64() * 1e9 / iters as f64
+    };
+    for _ in 0..rounds / 10 {
+        time(&mut a);
+        time(&mut b);
+    }
+    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..rounds {
+        let (x, y) = if k % 2 == 0 {
+            let x = time(&mut a);
+            (x, time(&mut b))
+        } else {
+            let y = time(&mut b);
+            (time(&mut a), y)
+        };
+        ta.push(x);
+        tb.push(y);
+        r.push(x / y);
+    }
+    let q = |v: &mut Vec<f64>, f: f64| {
+        v.sort_by(f64::total_cmp);
+        v[((v.len() - 1) as f64 * f).round() as usize]
+    };
+    [
+        q(&mut ta, 0.5),
+        q(&mut tb, 0.5),
+        q(&mut r, 0.5),
+        q(&mut r, 0.25),
+        q(&mut r, 0.75),
+    ]
+}
+
+/// The paired ratios behind the goals, written to `target/criterion/paired.json` for the report.
+fn paired_ratios() {
+    let mut out: Vec<(String, String, String, [f64; 5])> = Vec::new();
+    let mut push = |group: &str, a: &str, b: &str, v: [f64; 5]| {
+        eprintln!(
+            "paired {group}: {a} {:.2} ns, {b} {:.2} ns, {a}/{b} = {:.3} (IQR {:.3}–{:.3})",
+            v[0], v[1], v[2], v[3], v[4]
+        );
+        out.push((group.into(), a.into(), b.into(), v));
+    };
+    let mut rng = Rng(0x6d6d);
+    let (ia, ib) = (rng.isometry(), rng.isometry());
+    let (ma, mb) = (
+        cga::Motor::from_isometry(&ia),
+        cga::Motor::from_isometry(&ib),
+    );
+    let (ha, hb) = (
+        hand::DualQuat::from_isometry(&ia),
+        hand::DualQuat::from_isometry(&ib),
+    );
+    let (it, rounds) = (2000, 401);
+    let typed_mm = || {
+        black_box(black_box(ma) * black_box(mb));
+    };
+    push(
+        "motor_motor",
+        "typed",
+        "hand",
+        paired(it, rounds, typed_mm, || {
+            black_box(hand::dq_mul(black_box(ha), black_box(hb)));
+        }),
+    );
+    #[cfg(feature = "peers")]
+    {
+        let (ca, cb) = (peers::motor(ma, |x| x), peers::motor(mb, |x| x));
+        push(
+            "motor_motor",
+            "typed",
+            "clifford",
+            paired(it, rounds, typed_mm, || {
+                black_box(black_box(ca) * black_box(cb));
+            }),
+        );
+    }
+    let x = cga::up(&rng.point());
+    let p = cga::down(x).unwrap();
+    let frame = hand::Frame::from_isometry(&ia);
+    push(
+        "motor_point",
+        "typed",
+        "hand",
+        paired(
+            it,
+            rounds,
+            || {
+                black_box(black_box(ma) >> black_box(x));
+            },
+            || {
+                black_box(hand::transform(
+                    &black_box(frame),
+                    black_box([p.x, p.y, p.z]),
+                ));
+            },
+        ),
+    );
+    let (pa, pb) = (pga_motor(&ia), pga_motor(&ib));
+    push(
+        "pga_motor_motor",
+        "typed",
+        "hand",
+        paired(
+            it,
+            rounds,
+            || {
+                black_box(black_box(pa) * black_box(pb));
+            },
+            || {
+                black_box(hand::dq_mul(black_box(ha), black_box(hb)));
+            },
+        ),
+    );
+    let (qa, qb) = (ia.rotation, ib.rotation);
+    let (ra, rb) = (g3_rotor(&qa), g3_rotor(&qb));
+    push(
+        "rotor_rotor",
+        "typed",
+        "hand",
+        paired(
+            it,
+            rounds,
+            || {
+                black_box(black_box(ra) * black_box(rb));
+            },
+            || {
+                black_box(hand::qmul(black_box(quat(&qa)), black_box(quat(&qb))));
+            },
+        ),
+    );
+    let pts: Vec<na::Point3<f64>> = (0..1000).map(|_| rng.point()).collect();
+    let (mut b1, mut b2) = (pts.clone(), pts);
+    push(
+        "batch_points",
+        "typed_action",
+        "nalgebra_iso",
+        paired(
+            20,
+            rounds,
+            || black_box(ma).action().apply_all(black_box(&mut b1)),
+            || {
+                let iso = black_box(ia);
+                for q in black_box(&mut b2).iter_mut() {
+                    *q = iso * *q;
+                }
+            },
+        ),
+    );
+
+    let json: Vec<String> = out
+        .iter()
+        .map(|(g, a, b, v)| {
+            format!(
+                "{{\"group\":\"{g}\",\"a\":\"{a}\",\"b\":\"{b}\",\"a_ns\":{},\"b_ns\":{},\"ratio\":{},\"ratio_q1\":{},\"ratio_q3\":{}}}",
+                v[0], v[1], v[2], v[3], v[4]
+            )
+        })
+        .collect();
+    let dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"))
+        .join("criterion");
+    let _ = std::fs::create_dir_all(&dir);
+    std::fs::write(dir.join("paired.json"), format!("[{}]\n", json.join(",\n")))
+        .expect("writing target/criterion/paired.json");
+}
+
+fn main() {
+    benches();
+    // The paired ratios on a full run (no filter) or when asked for by name; not under
+    // `--test` or `--list`.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quick = args.iter().any(|a| a == "--test" || a == "--list");
+    let filters: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    if !quick
+        && (filters.is_empty()
+            || filters
+                .iter()
+                .any(|f| "paired".contains(f.as_str()) || f.contains("paired")))
+    {
+        paired_ratios();
+    }
+    Criterion::default().configure_from_args().final_summary();
+}

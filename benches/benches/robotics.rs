@@ -15,11 +15,18 @@
 //! - `gravity`: `g(q)` (kinematics included);
 //! - `rnea`: inverse dynamics `τ = M q̈ + C q̇ + g` (kinematics included);
 //! - `forward_dynamics`: `q̈ = M⁻¹(τ − C q̇ − g)` by CRBA, Newton–Euler and Cholesky
-//!   (kinematics included; the counterpart of Pinocchio's ABA row).
+//!   (kinematics included; the counterpart of Pinocchio's ABA row);
+//! - `controller_super_twisting`, `controller_computed_torque`: one control period of the
+//!   block super-twisting pose controller (`τ = M(δJ + u1) + C q̇ + g`) and of the
+//!   computed-torque task-space PD (the paper's reference for the paper arm; the same path
+//!   moved in front of the Panda).
 //!
 //! The inputs are random but fixed and within the joint limits; the `Data` workspace is
 //! allocated once, as the library intends (none of the algorithms allocates).
 
+use cga_robotics::control::{
+    ComputedTorquePd, Controller, PdGains, Reference, SuperTwistingController, SuperTwistingGains,
+};
 use cga_robotics::model::{Data, Model};
 use cga_robotics::{coriolis, crba, forward_dynamics, forward_kinematics, gravity, jacobian, rnea};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -74,7 +81,7 @@ fn panda() -> Model {
     model
 }
 
-fn bench_arm(c: &mut Criterion, label: &str, model: &Model, seed: u64) {
+fn bench_arm(c: &mut Criterion, label: &str, model: &Model, reference: &Reference, seed: u64) {
     let n = model.nq();
     let mut rng = Rng(seed);
     let q: Vec<f64> = model
@@ -163,12 +170,44 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, seed: u64) {
             );
         })
     });
+    let mut st =
+        SuperTwistingController::new(model, SuperTwistingGains::default(), reference.clone());
+    let mut t = 0.0;
+    g.bench_function("controller_super_twisting", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            st.step(black_box(t), black_box(&q), black_box(&qd), 1e-3)
+                .len()
+        })
+    });
+    let mut ct = ComputedTorquePd::new(model, PdGains::default(), reference.clone());
+    let mut t = 0.0;
+    g.bench_function("controller_computed_torque", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            ct.step(black_box(t), black_box(&q), black_box(&qd), 1e-3)
+                .len()
+        })
+    });
     g.finish();
 }
 
 fn robotics(c: &mut Criterion) {
-    bench_arm(c, "paper5", &Model::paper_arm(), 0x7061);
-    bench_arm(c, "panda7", &panda(), 0x7037);
+    bench_arm(
+        c,
+        "paper5",
+        &Model::paper_arm(),
+        &Reference::paper(),
+        0x7061,
+    );
+    // The paper's path (cm), moved in front of the Panda: centre (45, 0, 50) cm, tool line
+    // pointing down.
+    let panda_reference = Reference {
+        center: [45.0, 0.0, 50.0],
+        direction: [0.0, 0.0, -1.0],
+        ..Reference::paper()
+    };
+    bench_arm(c, "panda7", &panda(), &panda_reference, 0x7037);
 }
 
 criterion_group! {

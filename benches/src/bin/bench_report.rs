@@ -128,6 +128,41 @@ fn collect(root: &Path) -> BTreeMap<String, BTreeMap<String, Estimate>> {
     out
 }
 
+/// One paired A/B measurement of `products.rs` (`target/criterion/paired.json`).
+struct Paired {
+    group: String,
+    a: String,
+    b: String,
+    a_ns: f64,
+    b_ns: f64,
+    ratio: f64,
+    q1: f64,
+    q3: f64,
+}
+
+fn read_paired(path: &Path) -> Vec<Paired> {
+    let Ok(text) = fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    let Ok(serde_json::Value::Array(rows)) = serde_json::from_str(&text) else {
+        return Vec::new();
+    };
+    rows.iter()
+        .filter_map(|r| {
+            Some(Paired {
+                group: r["group"].as_str()?.into(),
+                a: r["a"].as_str()?.into(),
+                b: r["b"].as_str()?.into(),
+                a_ns: r["a_ns"].as_f64()?,
+                b_ns: r["b_ns"].as_f64()?,
+                ratio: r["ratio"].as_f64()?,
+                q1: r["ratio_q1"].as_f64()?,
+                q3: r["ratio_q3"].as_f64()?,
+            })
+        })
+        .collect()
+}
+
 fn fmt_time(ns: f64) -> String {
     if ns < 1e3 {
         format!("{ns:.1} ns")
@@ -140,6 +175,22 @@ fn fmt_time(ns: f64) -> String {
 
 /// The order of the rows: typed first, then dense, hand, the peers.
 fn rank(variant: &str) -> (u8, String) {
+    const ROBOTICS: [&str; 11] = [
+        "fk",
+        "jacobians_from_fk",
+        "jacobian",
+        "crba",
+        "coriolis_matrix",
+        "coriolis_qd",
+        "gravity",
+        "rnea",
+        "forward_dynamics",
+        "controller_super_twisting",
+        "controller_computed_torque",
+    ];
+    if let Some(i) = ROBOTICS.iter().position(|r| *r == variant) {
+        return (10 + i as u8, String::new());
+    }
     let r = if variant == "typed" {
         0
     } else if variant.starts_with("typed") {
@@ -316,52 +367,85 @@ fn main() {
 
     // Goals.
     let get = |g: &str, v: &str| groups.get(g).and_then(|g| g.get(v)).map(|e| e.median);
+    let paired = read_paired(&criterion_dir.join("paired.json"));
+    let pair =
+        |g: &str, a: &str, b: &str| paired.iter().find(|p| p.group == g && p.a == a && p.b == b);
     let _ = writeln!(md, "## Goals\n");
-    let _ = writeln!(md, "| Goal | Measured | Status |");
-    let _ = writeln!(md, "| --- | --- | --- |");
-    match (get("motor_motor", "typed"), get("motor_motor", "hand")) {
-        (Some(t), Some(h)) => {
-            let _ = writeln!(
-                md,
-                "| typed motor∘motor within 1.2× of the hand-written dual-quaternion product | typed {} / hand {} = {:.2}× | {} |",
+    let _ = writeln!(
+        md,
+        "Two readings of each ratio: the criterion medians of the tables below (measured one \
+         after the other), and a paired measurement (`products.rs` alternates 2000-call blocks \
+         of the two variants for 401 rounds; median of the per-round ratios and its \
+         interquartile range), which cancels most of the drift of a shared, loaded machine.\n"
+    );
+    let _ = writeln!(md, "| Goal | Criterion medians | Paired ratio | Status |");
+    let _ = writeln!(md, "| --- | --- | --- | --- |");
+    {
+        let crit = match (get("motor_motor", "typed"), get("motor_motor", "hand")) {
+            (Some(t), Some(h)) => format!(
+                "typed {} / hand {} = {:.2}",
                 fmt_time(t),
                 fmt_time(h),
-                t / h,
-                if t / h <= 1.2 { "met" } else { "**missed**" }
-            );
-        }
-        _ => {
-            let _ = writeln!(
-                md,
-                "| typed motor∘motor within 1.2× of hand | not measured | — |"
-            );
-        }
+                t / h
+            ),
+            _ => "not measured".into(),
+        };
+        let (pr, status) = match pair("motor_motor", "typed", "hand") {
+            Some(p) => (
+                format!("typed/hand = {:.2} (IQR {:.2}–{:.2})", p.ratio, p.q1, p.q3),
+                if p.ratio <= 1.2 { "met" } else { "**missed**" },
+            ),
+            None => ("not measured".into(), "—"),
+        };
+        let _ = writeln!(
+            md,
+            "| typed motor∘motor within 1.2× of the hand-written dual-quaternion product | {crit} | {pr} | {status} |"
+        );
     }
-    match (get("motor_motor", "typed"), get("motor_motor", "clifford")) {
-        (Some(t), Some(c)) => {
-            let _ = writeln!(
-                md,
-                "| typed motor∘motor ≥ 25× faster than clifford's CGA motor | clifford {} / typed {} = {:.1}× | {} |",
+    {
+        let crit = match (get("motor_motor", "typed"), get("motor_motor", "clifford")) {
+            (Some(t), Some(c)) => format!(
+                "clifford {} / typed {} = {:.1}×",
                 fmt_time(c),
                 fmt_time(t),
-                c / t,
-                if c / t >= 25.0 { "met" } else { "**missed**" }
-            );
-        }
-        _ => {
-            let _ = writeln!(
-                md,
-                "| typed motor∘motor ≥ 25× faster than clifford's CGA motor | not measured (run with `--features peers`) | — |"
-            );
-        }
+                c / t
+            ),
+            _ => "not measured (run with `--features peers`)".into(),
+        };
+        let (pr, status) = match pair("motor_motor", "typed", "clifford") {
+            Some(p) => (
+                format!(
+                    "clifford/typed = {:.1}× (IQR {:.1}–{:.1})",
+                    1.0 / p.ratio,
+                    1.0 / p.q3,
+                    1.0 / p.q1
+                ),
+                if 1.0 / p.ratio >= 25.0 {
+                    "met"
+                } else {
+                    "**missed**"
+                },
+            ),
+            None => ("not measured".into(), "—"),
+        };
+        let _ = writeln!(
+            md,
+            "| typed motor∘motor ≥ 25× faster than clifford's CGA motor | {crit} | {pr} | {status} |"
+        );
     }
     if let (Some(t), Some(n)) = (
         get("batch_points", "typed_action"),
         get("batch_points", "nalgebra_iso"),
     ) {
+        let pr = pair("batch_points", "typed_action", "nalgebra_iso").map_or("—".into(), |p| {
+            format!(
+                "typed/nalgebra = {:.2} (IQR {:.2}–{:.2})",
+                p.ratio, p.q1, p.q3
+            )
+        });
         let _ = writeln!(
             md,
-            "| (for reference) batch motor→1000 points: `action()` + `apply_all` vs nalgebra `Isometry3 * Point3` | typed {} / nalgebra {} = {:.2}× | {} |",
+            "| (reference) batch motor→1000 points: `action()` + `apply_all` vs nalgebra `Isometry3 * Point3` | typed {} / nalgebra {} = {:.2} | {pr} | {} |",
             fmt_time(t),
             fmt_time(n),
             t / n,
@@ -369,10 +453,59 @@ fn main() {
         );
     }
     let _ = writeln!(md);
+    if !paired.is_empty() {
+        let _ = writeln!(md, "### Paired measurements\n");
+        let _ = writeln!(
+            md,
+            "| Group | A | B | A per call | B per call | A/B median | A/B interquartile range |"
+        );
+        let _ = writeln!(md, "| --- | --- | --- | ---: | ---: | ---: | ---: |");
+        for p in &paired {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {:.3} | {:.3} – {:.3} |",
+                p.group,
+                p.a,
+                p.b,
+                fmt_time(p.a_ns),
+                fmt_time(p.b_ns),
+                p.ratio,
+                p.q1,
+                p.q3
+            );
+        }
+        let _ = writeln!(md);
+    }
 
     // Products, then robotics.
     let mut names: Vec<&String> = groups.keys().collect();
-    names.sort_by_key(|g| (g.starts_with("robotics_"), g.to_string()));
+    const ORDER: [&str; 18] = [
+        "motor_motor",
+        "motor_motor_f32",
+        "motor_point",
+        "motor_point_f32",
+        "motor_line",
+        "point_pair",
+        "line_outer",
+        "circle",
+        "sphere",
+        "rotor_rotor",
+        "rotor_rotor_f32",
+        "pga_motor_motor",
+        "pga_motor_motor_f32",
+        "pga_motor_point",
+        "pga_motor_point_f32",
+        "batch_points",
+        "robotics_paper5",
+        "robotics_panda7",
+    ];
+    names.sort_by_key(|g| {
+        (
+            g.starts_with("robotics_"),
+            ORDER.iter().position(|o| o == g).unwrap_or(ORDER.len()),
+            g.to_string(),
+        )
+    });
     let mut heading_robotics = false;
     let _ = writeln!(md, "## Products\n");
     for name in names {
