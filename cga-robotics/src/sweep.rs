@@ -152,6 +152,11 @@ pub fn draw_config(opts: &SweepOptions, d: &SweepDraw) -> ScenarioConfig {
     c.disturbance.phase = d.disturbance_phase;
     c.initial.q = None;
     c.initial.offset = Some(d.offset.clone());
+    // measurement noise (if the base has some) seeded per draw, so the sweep repeats
+    c.seed = Some(
+        SplitMix64::new(opts.seed ^ (d.run as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)).next_u64()
+            >> 1,
+    );
     c
 }
 

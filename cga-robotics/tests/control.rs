@@ -516,3 +516,33 @@ fn bad_configurations_name_the_field() {
         ConfigError::Length { .. }
     ));
 }
+
+#[test]
+fn sweep_is_deterministic_and_covers_both_controllers() {
+    use cga_robotics::sweep::{run_sweep, sweep_draws, sweep_table, SweepOptions};
+    let opts = SweepOptions {
+        runs: 2,
+        duration: 2.2,
+        seed: 5,
+        ..SweepOptions::default()
+    };
+    let d = sweep_draws(&opts, 5);
+    assert_eq!(d, sweep_draws(&opts, 5));
+    assert!(d.iter().all(|d| (0.7..1.3).contains(&d.mass_scale)
+        && (0.0..5.0).contains(&d.disturbance_amplitude)
+        && d.offset.iter().all(|o| o.abs() <= 0.3)));
+    assert_ne!(d[0], d[1]);
+    let count = std::sync::atomic::AtomicUsize::new(0);
+    let tick = || {
+        count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    };
+    let a = run_sweep(&opts, &tick).unwrap();
+    assert_eq!(count.into_inner(), 4);
+    assert_eq!(a.len(), 4);
+    assert_eq!(a[0].controller, ControllerKind::SuperTwisting);
+    assert_eq!(a[1].controller, ControllerKind::ComputedTorque);
+    assert!(a.iter().all(|r| !r.diverged && r.max_pos_cm.is_finite()));
+    assert_eq!(a, run_sweep(&opts, &|| {}).unwrap());
+    let table = sweep_table(&a);
+    assert!(table.contains("super-twisting") && table.contains("computed-torque"));
+}
