@@ -183,7 +183,7 @@ fn no_alloc_steps(c: &mut dyn Controller) {
     let q0 = [0.19, 1.34, 0.25, 1.45, 1.0];
     let qd = [0.1, -0.2, 0.3, -0.1, 0.2];
     c.step(0.0, &q0, &qd, 1e-3); // warm-up (libm, lazy statics)
-    // the counter sees this thread's allocations
+                                 // the counter sees this thread's allocations
     let probe = allocations();
     let v = std::hint::black_box(vec![1.0_f64; 3]);
     assert_eq!(allocations(), probe + 1, "{v:?}");
