@@ -160,33 +160,59 @@ where
     V: Typed<D> + Apply<X> + Shr<X, Output = X> + FullSandwich<X, D>,
     X: Typed<D>,
 {
-    let masks = X::masks();
+    // Only the typed calls are generic over the pair (compile time).
+    let run = |vi: usize, cx: &[f64]| -> [D; 5] {
+        let (v, x) = (versors[vi], X::from_coeffs(cx));
+        [
+            v.into_dense(),
+            x.into_dense(),
+            (v >> x).into_dense(),
+            v.apply(x).into_dense(),
+            v.full_sandwich(x),
+        ]
+    };
+    let what = format!("{} >> {}", V::type_name(), X::type_name());
+    compare_apply(
+        versors.len(),
+        (X::LEN, &X::masks()),
+        rng,
+        samples,
+        tol,
+        &what,
+        &run,
+    )
+}
+
+/// The body of [`check_apply`], generic over the algebra only.
+fn compare_apply<D: DenseMv<S = f64>>(
+    versors: usize,
+    (len, masks): (usize, &[usize]),
+    rng: &mut Rng,
+    samples: usize,
+    tol: Option<f64>,
+    what: &str,
+    run: &dyn Fn(usize, &[f64]) -> [D; 5],
+) -> usize {
     let mut checks = 0;
-    for &v in versors {
+    for vi in 0..versors {
         for _ in 0..samples {
-            let x = X::random(rng, 4);
-            let want = v.into_dense().sandwich_with(&x.into_dense());
+            let [v, x, by_op, by_apply, full] = run(vi, &rng.ints::<f64>(len, 4));
+            let want = v.sandwich_with(&x);
             assert!(
                 want.coeffs()
                     .iter()
                     .enumerate()
                     .all(|(k, c)| masks.contains(&k) || c.abs() <= tol.unwrap_or(0.0) * 100.0),
-                "{} is not closed under {}: {want:?}",
-                X::type_name(),
-                V::type_name()
+                "{what}: the type is not closed under the versor: {want:?}"
             );
-            let by_op = (v >> x).into_dense();
-            let by_apply = v.apply(x).into_dense();
-            let full = v.full_sandwich(x);
-            let what = format!("{} >> {}", V::type_name(), X::type_name());
             match tol {
                 None => {
                     assert_eq!(by_op, want, "{what}\n v = {v:?}\n x = {x:?}");
                     assert_eq!(full, want, "{what} (sandwich)");
                 }
                 Some(t) => {
-                    assert_close(&by_op, &want, t, &what);
-                    assert_close(&full, &want, t, &what);
+                    assert_close(&by_op, &want, t, what);
+                    assert_close(&full, &want, t, what);
                 }
             }
             assert_eq!(by_op, by_apply, "{what}: `>>` is `apply`");
@@ -548,6 +574,8 @@ fn exp_matches_taylor() {
         check_exp(b, b.exp(), "PGA ideal line");
         let b = cga::Line::from_array(rng.floats(6, 1.5).try_into().unwrap());
         check_exp(b, b.exp(), "CGA line");
+        let b = cga::PointPair::from_array(rng.floats(10, 1.0).try_into().unwrap());
+        check_exp(b, b.exp(), "CGA point pair");
         let b = g4::Bivector::from_array(rng.floats(6, 1.5).try_into().unwrap());
         check_exp(b, b.exp(), "G4 bivector");
         let b = sta::Bivector::from_array(rng.floats(6, 1.0).try_into().unwrap());
@@ -556,7 +584,7 @@ fn exp_matches_taylor() {
         check_exp(b, b.exp(), "G2 bivector");
         let b = quat::Bivector::new(rng.float(-3.0, 3.0));
         check_exp(b, b.exp(), "quaternion bivector");
-        n += 8;
+        n += 9;
     }
     eprintln!("exp vs Taylor: {n} random cases");
 }
@@ -571,6 +599,8 @@ fn exp_near_degenerate() {
         check_exp(b, b.exp(), "tiny PGA");
         let b = cga::Line::new(s, -s, 0.5 * s, 2.0 * s, s, -s);
         check_exp(b, b.exp(), "tiny CGA line");
+        let b = cga::PointPair::new(s, 0.2 * s, -s, 0.5 * s, s, -s, 0.5 * s, 2.0 * s, s, -s);
+        check_exp(b, b.exp(), "tiny CGA point pair");
         let b = g4::Bivector::new(s, 0.5 * s, -s, 0.25 * s, 2.0 * s, s);
         check_exp(b, b.exp(), "tiny G4");
         let b = sta::Bivector::new(s, 0.5 * s, -s, 0.25 * s, 2.0 * s, s);
@@ -586,6 +616,18 @@ fn exp_near_degenerate() {
     check_exp(b, b.exp(), "PGA near translation");
     let b = cga::Line::new(1e-9, 0.0, -1e-9, 1.0, -2.0, 0.5);
     check_exp(b, b.exp(), "CGA near translation");
+    // CGA point pairs: the outer product of two points (B² > 0, a boost-like
+    // transversion), a pure transversion eo ∧ t (null), and an imaginary point pair.
+    let up = |x: [f64; 3]| {
+        let h = 0.5 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        cga::Point::new(1.0, x[0], x[1], x[2], h)
+    };
+    let pp: cga::PointPair = up([0.3, 0.1, -0.2]) ^ up([-0.1, 0.4, 0.2]);
+    check_exp(pp, pp.exp(), "CGA real point pair");
+    let b = cga::PointPair::new(0.5, -0.3, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    check_exp(b, b.exp(), "CGA transversion");
+    let b = cga::PointPair::new(0.0, 0.0, 0.0, 0.7, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    check_exp(b, b.exp(), "CGA dilation eo ∧ ei");
     // A pure rotation in PGA and CGA (simple, through the origin), and a screw whose
     // translation is along its axis (e12 with e03 / e3i).
     let b = pga::Bivector::new(0.0, 0.0, 0.0, 0.4, -0.2, 0.9);

@@ -12,9 +12,14 @@
 //! ```
 //!
 //! `check_all_pairs!` calls [`check_pair`] for each of the 9 ordered pairs: every
-//! product, operator and sum of random integer-valued values compared with the dense
-//! product of the same values, coefficient for coefficient, and the result type
-//! compared with the smallest declared type holding the non-zero blades observed.
+//! product, operator and sum (where generated: between nested types) of random
+//! integer-valued values compared with the dense product of the same values,
+//! coefficient for coefficient, and the result type compared with the smallest
+//! declared type holding the non-zero blades observed.
+//!
+//! The checkers keep the code generic over a pair of types to the typed calls alone
+//! and do the comparisons in functions generic over the algebra only: that roughly
+//! halves the compile time of the exhaustive tests.
 // Each test crate uses a different subset of these helpers.
 #![allow(dead_code, unused_macros)]
 
@@ -493,60 +498,88 @@ where
     A: Typed<D> + AllBinary<B, D>,
     B: Typed<D>,
 {
+    // Only the typed calls are generic over the pair; the comparisons are generic
+    // over the algebra alone (much less code to compile for hundreds of pairs).
+    let run = |ca: &[D::S], cb: &[D::S]| -> (D, D, Vec<(D, &'static str)>) {
+        let (a, b) = (A::from_coeffs(ca), B::from_coeffs(cb));
+        let mut got = a.all_binary(b).to_vec();
+        if let Some(f) = sums {
+            got.extend(f(a, b));
+        }
+        (a.into_dense(), b.into_dense(), got)
+    };
+    let pair = Pair {
+        names: (A::type_name(), B::type_name()),
+        lens: (A::LEN, B::LEN),
+        masks: (A::masks(), B::masks()),
+        has_sums: sums.is_some(),
+    };
+    compare_pair(rng, samples, types, &pair, &run)
+}
+
+/// What [`compare_pair`] needs to know about a pair of types.
+pub struct Pair {
+    /// The types' names.
+    pub names: (&'static str, &'static str),
+    /// Their numbers of coefficients.
+    pub lens: (usize, usize),
+    /// Their blades.
+    pub masks: (Vec<usize>, Vec<usize>),
+    /// Whether `+` and `−` exist between them.
+    pub has_sums: bool,
+}
+
+/// The dense operands and the typed results of [`BINARY_OPS`] for given coefficients.
+pub type PairRun<'a, D> =
+    dyn Fn(&[<D as DenseMv>::S], &[<D as DenseMv>::S]) -> (D, D, Vec<(D, &'static str)>) + 'a;
+
+/// The body of [`check_pair`], generic over the algebra only.
+pub fn compare_pair<D: DenseMv>(
+    rng: &mut Rng,
+    samples: usize,
+    types: &Types,
+    pair: &Pair,
+    run: &PairRun<'_, D>,
+) -> usize {
+    let (an, bn) = pair.names;
     let mut seen: [BTreeSet<usize>; 14] = Default::default();
     let mut names = [""; 14];
     let mut checks = 0;
     for _ in 0..samples {
-        let a = A::random(rng, 4);
-        let b = B::random(rng, 4);
-        let (da, db) = (a.into_dense(), b.into_dense());
-        let mut got: Vec<(D, &'static str)> = a.all_binary(b).to_vec();
-        if let Some(f) = sums {
-            got.extend(f(a, b));
-        }
+        let ca = rng.ints::<D::S>(pair.lens.0, 4);
+        let cb = rng.ints::<D::S>(pair.lens.1, 4);
+        let (da, db, got) = run(&ca, &cb);
         for (i, (g, name)) in got.iter().enumerate() {
             names[i] = name;
             let want = dense_binary(i, &da, &db);
             assert_eq!(
-                *g,
-                want,
-                "{} {} {}: typed vs dense\n a = {a:?}\n b = {b:?}",
-                A::type_name(),
-                BINARY_OPS[i],
-                B::type_name()
+                *g, want,
+                "{an} {} {bn}: typed vs dense\n a = {da:?}\n b = {db:?}",
+                BINARY_OPS[i]
             );
             seen[i].extend(want.support());
             checks += 1;
         }
     }
-    let (am, bm): (BTreeSet<usize>, BTreeSet<usize>) = (
-        A::masks().into_iter().collect(),
-        B::masks().into_iter().collect(),
-    );
+    let am: BTreeSet<usize> = pair.masks.0.iter().copied().collect();
+    let bm: BTreeSet<usize> = pair.masks.1.iter().copied().collect();
     if am.is_subset(&bm) || bm.is_subset(&am) {
-        assert!(
-            sums.is_some(),
-            "{} + {}: no sum between nested types",
-            A::type_name(),
-            B::type_name()
-        );
+        assert!(pair.has_sums, "{an} + {bn}: no sum between nested types");
     }
     // The result type: the smallest declared type holding what the product produces.
     // The sums keep the union of both operands' blades (no symbolic cancellation).
-    let ops = if sums.is_some() { 14 } else { 12 };
+    let ops = if pair.has_sums { 14 } else { 12 };
     for i in 0..ops {
         let blades: BTreeSet<usize> = if i >= 12 {
-            A::masks().into_iter().chain(B::masks()).collect()
+            am.union(&bm).copied().collect()
         } else {
             seen[i].clone()
         };
         assert_eq!(
             names[i],
             types.expected(&blades),
-            "result type of {} {} {} (blades {blades:?})",
-            A::type_name(),
-            BINARY_OPS[i],
-            B::type_name()
+            "result type of {an} {} {bn} (blades {blades:?})",
+            BINARY_OPS[i]
         );
         checks += 1;
     }
@@ -563,62 +596,97 @@ where
     D: DenseMv,
     A: Typed<D>,
 {
+    // Only the typed calls are generic over the type (compile time).
+    let run = |c: &[D::S], s: D::S, any: D| -> UnaryResults<D> {
+        let a = A::from_coeffs(c);
+        let (comp, comp_name) = a.complement();
+        UnaryResults {
+            value: a.into_dense(),
+            reverse: a.rev().into_dense(),
+            involute: a.inv().into_dense(),
+            conjugate: a.conj().into_dense(),
+            complement: comp,
+            complement_name: comp_name,
+            not: a.not_dense(),
+            grades: (0..=D::dim() as u32 + 1)
+                .map(|k| a.grade_k(k).into_dense())
+                .collect(),
+            norm_squared: a.norm_sq(),
+            scaled: a.scaled(s).into_dense(),
+            negated: a.negated().into_dense(),
+            array_round_trip: A::from_coeffs(&a.to_coeffs()) == a,
+            dense_round_trip: A::project(a.into_dense()) == a,
+            projected: A::project(any).into_dense(),
+            zero: A::zero_value().into_dense(),
+        }
+    };
+    compare_unary(
+        rng,
+        samples,
+        types,
+        (A::type_name(), A::LEN, &A::masks()),
+        &run,
+    )
+}
+
+/// The typed results [`check_unary`] compares.
+pub struct UnaryResults<D: DenseMv> {
+    value: D,
+    reverse: D,
+    involute: D,
+    conjugate: D,
+    complement: D,
+    complement_name: &'static str,
+    not: D,
+    grades: Vec<D>,
+    norm_squared: D::S,
+    scaled: D,
+    negated: D,
+    array_round_trip: bool,
+    dense_round_trip: bool,
+    projected: D,
+    zero: D,
+}
+
+/// The body of [`check_unary`], generic over the algebra only.
+#[allow(clippy::type_complexity)]
+pub fn compare_unary<D: DenseMv>(
+    rng: &mut Rng,
+    samples: usize,
+    types: &Types,
+    (label, len, masks): (&str, usize, &[usize]),
+    run: &dyn Fn(&[D::S], D::S, D) -> UnaryResults<D>,
+) -> usize {
     let mut checks = 0;
     let mut seen = BTreeSet::new();
     let mut comp_name = "";
-    let label = A::type_name();
-    let masks = A::masks();
     let zero = D::S::zero();
     for _ in 0..samples {
-        let a = A::random(rng, 4);
-        let d = a.into_dense();
-        assert_eq!(
-            a.rev().into_dense(),
-            d.un(Unary::Reverse),
-            "{label} reverse"
-        );
-        assert_eq!(
-            a.inv().into_dense(),
-            d.un(Unary::Involute),
-            "{label} involute"
-        );
-        assert_eq!(
-            a.conj().into_dense(),
-            d.un(Unary::Conjugate),
-            "{label} conjugate"
-        );
-        let (c, name) = a.complement();
+        let c = rng.ints::<D::S>(len, 4);
+        let s = D::S::from_int(rng.int(-5, 5));
+        let any = D::from_slice(&rng.ints::<D::S>(D::size(), 4));
+        let r = run(&c, s, any);
+        let d = r.value;
+        assert_eq!(r.reverse, d.un(Unary::Reverse), "{label} reverse");
+        assert_eq!(r.involute, d.un(Unary::Involute), "{label} involute");
+        assert_eq!(r.conjugate, d.un(Unary::Conjugate), "{label} conjugate");
         let want = d.un(Unary::RightComplement);
-        assert_eq!(c, want, "{label} right_complement");
-        assert_eq!(a.not_dense(), want, "{label} !");
+        assert_eq!(r.complement, want, "{label} right_complement");
+        assert_eq!(r.not, want, "{label} !");
         seen.extend(want.support());
-        comp_name = name;
-        for k in 0..=D::dim() as u32 + 1 {
-            assert_eq!(
-                a.grade_k(k).into_dense(),
-                d.grade_part(k),
-                "{label} grade({k})"
-            );
+        comp_name = r.complement_name;
+        for (k, g) in r.grades.iter().enumerate() {
+            assert_eq!(*g, d.grade_part(k as u32), "{label} grade({k})");
         }
         let norm = d.prod(Product::Geometric, &d.un(Unary::Reverse)).coeffs()[0];
-        assert_eq!(a.norm_sq(), norm, "{label} norm_squared");
-        let s = D::S::from_int(rng.int(-5, 5));
+        assert_eq!(r.norm_squared, norm, "{label} norm_squared");
         let scaled: Vec<D::S> = d.coeffs().iter().map(|x| *x * s).collect();
-        assert_eq!(
-            a.scaled(s).into_dense(),
-            D::from_slice(&scaled),
-            "{label} scale"
-        );
+        assert_eq!(r.scaled, D::from_slice(&scaled), "{label} scale");
         let neg: Vec<D::S> = d.coeffs().iter().map(|x| -*x).collect();
-        assert_eq!(a.negated().into_dense(), D::from_slice(&neg), "{label} neg");
-        assert_eq!(
-            A::from_coeffs(&a.to_coeffs()),
-            a,
-            "{label} array round trip"
-        );
-        assert_eq!(A::project(d), a, "{label} dense round trip");
+        assert_eq!(r.negated, D::from_slice(&neg), "{label} neg");
+        assert!(r.array_round_trip, "{label} array round trip");
+        assert!(r.dense_round_trip, "{label} dense round trip");
         // Projection of an arbitrary dense value keeps exactly this type's blades.
-        let any = D::from_slice(&rng.ints::<D::S>(D::size(), 4));
         let kept: Vec<D::S> = (0..D::size())
             .map(|k| {
                 if masks.contains(&k) {
@@ -628,20 +696,16 @@ where
                 }
             })
             .collect();
-        assert_eq!(
-            A::project(any).into_dense(),
-            D::from_slice(&kept),
-            "{label} from_dense"
-        );
-        checks += 13 + D::dim() + 2;
+        assert_eq!(r.projected, D::from_slice(&kept), "{label} from_dense");
+        assert!(r.zero.support().is_empty(), "{label} zero");
+        checks += 12 + r.grades.len();
     }
-    assert!(A::zero_value().into_dense().support().is_empty());
     assert_eq!(
         comp_name,
         types.expected(&seen),
         "result type of {label}.right_complement()"
     );
-    checks + 2
+    checks + 1
 }
 
 /// Runs `$f::<Dense, Lhs, Rhs>($args…)` for every `Lhs` of the first list and `Rhs`
