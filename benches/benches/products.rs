@@ -1405,6 +1405,27 @@ fn paired_ratios() {
             }),
         );
     }
+    {
+        let to32 =
+            |m: cga::Motor| cga::algebra::Motor::<f32>::from_array(arr(m.to_array(), |x| x as f32));
+        let (ma32, mb32) = (to32(ma), to32(mb));
+        let (ha32, hb32) = (ha.cast::<f32>(), hb.cast::<f32>());
+        push(
+            "motor_motor_f32",
+            "typed",
+            "hand",
+            paired(
+                it,
+                rounds,
+                || {
+                    black_box(black_box(ma32) * black_box(mb32));
+                },
+                || {
+                    black_box(hand::dq_mul(black_box(ha32), black_box(hb32)));
+                },
+            ),
+        );
+    }
     let x = cga::up(&rng.point());
     let p = cga::down(x).unwrap();
     let frame = hand::Frame::from_isometry(&ia);

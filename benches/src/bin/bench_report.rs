@@ -8,7 +8,8 @@
 //! `BENCHMARKS.md` when absent).
 //!
 //! `cargo bench -p ga-benches --features peers && cargo run -p ga-benches --bin bench_report`
-//! (`--criterion DIR` and `--out FILE` override the paths).
+//! (`--criterion DIR`, `--target DIR` and `--out FILE` override the paths; each `--note TEXT`
+//! adds a line to the header, e.g. the load average during the run).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -296,13 +297,15 @@ fn main() {
         .unwrap_or_else(|| root.join("target"));
     let mut criterion_dir = None;
     let mut out = root.join("BENCHMARKS.md");
+    let mut notes: Vec<String> = Vec::new();
     while let Some(a) = args.next() {
         match a.as_str() {
             "--criterion" => criterion_dir = args.next().map(PathBuf::from),
             "--out" => out = args.next().map(PathBuf::from).expect("--out FILE"),
             "--target" => target = args.next().map(PathBuf::from).expect("--target DIR"),
+            "--note" => notes.push(args.next().expect("--note TEXT")),
             other => {
-                eprintln!("unknown argument {other}; usage: bench_report [--criterion DIR] [--target DIR] [--out FILE]");
+                eprintln!("unknown argument {other}; usage: bench_report [--criterion DIR] [--target DIR] [--out FILE] [--note TEXT]…");
                 std::process::exit(2);
             }
         }
