@@ -18,7 +18,7 @@
 
 use crate::cga::Point;
 use crate::forward_kinematics::forward_kinematics;
-use crate::model::{rotation_matrix, Data, Model, SpatialInertia};
+use crate::model::{Data, Model, SpatialInertia};
 use nalgebra::{DMatrix, Vector3};
 
 /// The mass matrix from the kinematics already in `data` (after
@@ -66,7 +66,7 @@ pub fn mass_matrix_paper_form(model: &Model, data: &Data, out: &mut DMatrix<f64>
     for i in 0..n {
         let x = data.coms[i];
         let m = model.masses()[i];
-        let r = rotation_matrix(&data.placements[i]);
+        let r = data.placements[i].rotation_matrix();
         let iw = r * model.inertias()[i] * r.transpose();
         for j in 0..=i {
             let vj = Point::from(x | data.axes[j]).euclidean_part();

@@ -332,27 +332,6 @@ impl SpatialInertia {
     }
 }
 
-/// The rotation matrix of a normalised motor's rotor part.
-#[inline]
-pub(crate) fn rotation_matrix(m: &Motor) -> Matrix3<f64> {
-    // quaternion w = s, (i, j, k) = (−e23, e13, −e12)
-    let (w, x, y, z) = (m.scalar, -m.e23, m.e13, -m.e12);
-    let (xx, yy, zz) = (x * x, y * y, z * z);
-    let (xy, xz, yz) = (x * y, x * z, y * z);
-    let (wx, wy, wz) = (w * x, w * y, w * z);
-    Matrix3::new(
-        1.0 - 2.0 * (yy + zz),
-        2.0 * (xy - wz),
-        2.0 * (xz + wy),
-        2.0 * (xy + wz),
-        1.0 - 2.0 * (xx + zz),
-        2.0 * (yz - wx),
-        2.0 * (xz - wy),
-        2.0 * (yz + wx),
-        1.0 - 2.0 * (xx + yy),
-    )
-}
-
 /// The reusable workspace of the algorithms: every buffer sized once for one [`Model`].
 ///
 /// Each algorithm fills some of these and returns a reference to its main output; the
@@ -635,7 +614,7 @@ impl Data {
             return;
         }
         for i in 0..self.nq {
-            let r = rotation_matrix(&self.placements[i]);
+            let r = self.placements[i].rotation_matrix();
             let c = Vector3::new(self.coms[i].e1, self.coms[i].e2, self.coms[i].e3);
             let m = model.masses[i];
             let i_c = r * model.inertias[i] * r.transpose();

@@ -67,11 +67,31 @@ impl Motor {
     /// The rotation matrix and translation of a normalised motor, for applying it to many
     /// points (see [`MotorAction`]).
     pub fn action(self) -> MotorAction {
-        let q = self.rotor_part().to_quaternion();
         MotorAction {
-            rotation: *q.to_rotation_matrix().matrix(),
+            rotation: self.rotation_matrix(),
             translation: self.translation(),
         }
+    }
+
+    /// The rotation matrix of a normalised motor's rotor part, in closed form (the
+    /// quaternion `w = s, (x, y, z) = (−e23, e13, −e12)`; no normalisation).
+    #[inline]
+    pub fn rotation_matrix(self) -> Matrix3<f64> {
+        let (w, x, y, z) = (self.scalar, -self.e23, self.e13, -self.e12);
+        let (xx, yy, zz) = (x * x, y * y, z * z);
+        let (xy, xz, yz) = (x * y, x * z, y * z);
+        let (wx, wy, wz) = (w * x, w * y, w * z);
+        Matrix3::new(
+            1.0 - 2.0 * (yy + zz),
+            2.0 * (xy - wz),
+            2.0 * (xz + wy),
+            2.0 * (xy + wz),
+            1.0 - 2.0 * (xx + zz),
+            2.0 * (yz - wx),
+            2.0 * (xz - wy),
+            2.0 * (yz + wx),
+            1.0 - 2.0 * (xx + yy),
+        )
     }
 
     /// Re-projects a drifting motor onto the motor manifold: `M / √(M M̃)`, where
