@@ -348,10 +348,12 @@ impl<T: Scalar + fmt::Display + PartialOrd, A: Algebra, const N: usize> fmt::Dis
         }
         write_terms(
             f,
-            self.coeffs
-                .iter()
-                .enumerate()
-                .map(|(k, c)| (*c, BladeName(&names[..A::DIM.min(16)], k))),
+            self.coeffs.iter().enumerate().map(|(k, c)| {
+                (
+                    *c,
+                    (k != 0).then_some(BladeName(&names[..A::DIM.min(16)], k)),
+                )
+            }),
         )
     }
 }
@@ -376,24 +378,21 @@ impl fmt::Display for BladeName<'_> {
     }
 }
 
-/// Writes `c₀ + c₁ b₁ − c₂ b₂ …` skipping zero terms (`0` if all are zero); a blade
-/// displayed as the empty string is the scalar. Used by generated `Display` impls.
+/// Writes `c₀ + c₁ b₁ − c₂ b₂ …` skipping zero terms (`0` if all are zero); a term
+/// without a blade (`None`) is the scalar. Used by generated `Display` impls.
 pub fn write_terms<T, B>(
     f: &mut fmt::Formatter<'_>,
-    terms: impl Iterator<Item = (T, B)>,
+    terms: impl Iterator<Item = (T, Option<B>)>,
 ) -> fmt::Result
 where
     T: Scalar + fmt::Display + PartialOrd,
     B: fmt::Display,
 {
     let mut first = true;
-    let mut blade_text = alloc_free_buffer::Buffer::new();
-    for (c, b) in terms {
+    for (c, blade) in terms {
         if c == T::zero() {
             continue;
         }
-        blade_text.clear();
-        let _ = fmt::write(&mut blade_text, format_args!("{b}"));
         let negative = c < T::zero();
         let magnitude = if negative { -c } else { c };
         if first {
@@ -404,48 +403,16 @@ where
             f.write_str(if negative { " - " } else { " + " })?;
         }
         first = false;
-        if blade_text.as_str().is_empty() {
-            write!(f, "{magnitude}")?;
-        } else if magnitude == T::one() {
-            f.write_str(blade_text.as_str())?;
-        } else {
-            write!(f, "{magnitude}{}", blade_text.as_str())?;
+        match blade {
+            None => write!(f, "{magnitude}")?,
+            Some(b) if magnitude == T::one() => write!(f, "{b}")?,
+            Some(b) => write!(f, "{magnitude}{b}")?,
         }
     }
     if first {
         f.write_str("0")?;
     }
     Ok(())
-}
-
-mod alloc_free_buffer {
-    /// A small stack buffer for blade names.
-    pub struct Buffer {
-        bytes: [u8; 64],
-        len: usize,
-    }
-    impl Buffer {
-        pub fn new() -> Self {
-            Buffer {
-                bytes: [0; 64],
-                len: 0,
-            }
-        }
-        pub fn clear(&mut self) {
-            self.len = 0;
-        }
-        pub fn as_str(&self) -> &str {
-            core::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
-        }
-    }
-    impl core::fmt::Write for Buffer {
-        fn write_str(&mut self, s: &str) -> core::fmt::Result {
-            let n = s.len().min(64 - self.len);
-            self.bytes[self.len..self.len + n].copy_from_slice(&s.as_bytes()[..n]);
-            self.len += n;
-            Ok(())
-        }
-    }
 }
 
 macro_rules! dense_binary_op {

@@ -103,29 +103,23 @@ impl Unary {
 }
 
 /// An operation name that is not one of the spec's.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct UnknownOperation(pub alloc_free::Name);
-
-mod alloc_free {
-    /// A short owned name without allocation (operation names are short).
-    #[derive(Clone, Debug, PartialEq, Eq)]
-    pub struct Name(pub [u8; 32], pub usize);
-    impl Name {
-        pub fn new(s: &str) -> Self {
-            let mut buf = [0u8; 32];
-            let n = s.len().min(32);
-            buf[..n].copy_from_slice(&s.as_bytes()[..n]);
-            Name(buf, n)
-        }
-        pub fn as_str(&self) -> &str {
-            core::str::from_utf8(&self.0[..self.1]).unwrap_or("?")
-        }
-    }
-}
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct UnknownOperation;
 
 impl fmt::Display for UnknownOperation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "unknown operation `{}`", self.0.as_str())
+        f.write_str("unknown operation; expected one of ")?;
+        let names = Product::ALL
+            .iter()
+            .map(|p| p.name())
+            .chain(Unary::ALL.iter().map(|u| u.name()));
+        for (i, n) in names.enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(n)?;
+        }
+        Ok(())
     }
 }
 
@@ -135,7 +129,7 @@ impl FromStr for Product {
         Product::ALL
             .into_iter()
             .find(|p| p.name() == s)
-            .ok_or_else(|| UnknownOperation(alloc_free::Name::new(s)))
+            .ok_or(UnknownOperation)
     }
 }
 
@@ -145,7 +139,7 @@ impl FromStr for Unary {
         Unary::ALL
             .into_iter()
             .find(|p| p.name() == s)
-            .ok_or_else(|| UnknownOperation(alloc_free::Name::new(s)))
+            .ok_or(UnknownOperation)
     }
 }
 

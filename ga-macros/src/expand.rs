@@ -341,11 +341,11 @@ pub const BASIS: [&str; {n}] = [{names}];
             .blades
             .iter()
             .map(|b| {
-                format!(
-                    "(self.{}, {:?}), ",
-                    b.field,
-                    if b.mask == 0 { "" } else { b.field.as_str() }
-                )
+                if b.mask == 0 {
+                    format!("(self.{}, None::<&str>), ", b.field)
+                } else {
+                    format!("(self.{}, Some({:?})), ", b.field, b.field)
+                }
             })
             .collect();
         let one = if t.masks.contains(&0) {
