@@ -33,6 +33,7 @@
 //! `Ṡ'_j = ½(S'_j V_{j−1} − V_{j−1} S'_j)` (the commutator: `∂S'_j/∂q_k = S'_j × S'_k` for
 //! `k < j`, the same identity as the paper's line Jacobian).
 
+use super::sincos::{self, LANES};
 use crate::cga::{Line, Motor, MotorAction, Point};
 use crate::chain::JointKind;
 use crate::model::{check_len, Data, Model};
@@ -127,22 +128,78 @@ pub fn placements(model: &Model, data: &mut Data, q: &[f64]) {
     placements_pass(model, data, q);
 }
 
-/// [`placements`] without the length check.
+/// [`placements`] without the length check. The half-angle sines and cosines are taken
+/// [`LANES`](sincos::LANES) joints at a time ([`sincos`]), then the motors composed.
 #[inline]
 pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
     let axes = model.axes();
     let kinds = model.joint_kinds();
     let n = axes.len();
-    let (q, kinds) = (&q[..n], &kinds[..n]);
+    let (q, kinds, axes) = (&q[..n], &kinds[..n], &axes[..n]);
     let (motors, out) = (&mut data.joint_motors[..n], &mut data.placements[..n]);
     let mut p = Motor::one();
-    for j in 0..n {
-        let m = joint_motor(kinds[j], axes[j], q[j]);
-        motors[j] = m;
-        p = if j == 0 { m } else { p * m };
-        out[j] = p;
+    let (mut half, mut s, mut c) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    for start in (0..n).step_by(LANES) {
+        let len = LANES.min(n - start);
+        half[..len]
+            .iter_mut()
+            .zip(&q[start..start + len])
+            .for_each(|(h, q)| *h = 0.5 * q);
+        sincos::sin_cos_lanes(&half, &mut s, &mut c);
+        for k in 0..len {
+            let j = start + k;
+            let m = match kinds[j] {
+                JointKind::Revolute => revolute_motor(&axes[j], s[k], c[k]),
+                JointKind::Prismatic => joint_motor(JointKind::Prismatic, axes[j], q[j]),
+            };
+            motors[j] = m;
+            p = if j == 0 { m } else { compose_joint(&p, &m) };
+            out[j] = p;
+        }
     }
     data.fk_generation = data.fk_generation.wrapping_add(1);
+}
+
+/// `cos(θ/2) − sin(θ/2) S` from the half angle's sine and cosine (as [`Line::motor`]).
+#[inline(always)]
+fn revolute_motor(axis: &Line, s: f64, c: f64) -> Motor {
+    Motor::new(
+        c,
+        -s * axis.e12,
+        -s * axis.e13,
+        -s * axis.e23,
+        -s * axis.e1i,
+        -s * axis.e2i,
+        -s * axis.e3i,
+        0.0,
+    )
+}
+
+/// The motor product `P M` for a joint motor `M` (no `e123i` part: the generated product's
+/// four terms with it are left out).
+#[inline(always)]
+fn compose_joint(p: &Motor, m: &Motor) -> Motor {
+    Motor::new(
+        p.scalar * m.scalar - p.e12 * m.e12 - p.e13 * m.e13 - p.e23 * m.e23,
+        p.scalar * m.e12 + p.e12 * m.scalar - p.e13 * m.e23 + p.e23 * m.e13,
+        p.scalar * m.e13 + p.e12 * m.e23 + p.e13 * m.scalar - p.e23 * m.e12,
+        p.scalar * m.e23 - p.e12 * m.e13 + p.e13 * m.e12 + p.e23 * m.scalar,
+        p.scalar * m.e1i + p.e12 * m.e2i + p.e13 * m.e3i + p.e1i * m.scalar
+            - p.e2i * m.e12
+            - p.e3i * m.e13
+            - p.e123i * m.e23,
+        p.scalar * m.e2i - p.e12 * m.e1i + p.e23 * m.e3i + p.e1i * m.e12 + p.e2i * m.scalar
+            - p.e3i * m.e23
+            + p.e123i * m.e13,
+        p.scalar * m.e3i - p.e13 * m.e1i - p.e23 * m.e2i
+            + p.e1i * m.e13
+            + p.e2i * m.e23
+            + p.e3i * m.scalar
+            - p.e123i * m.e12,
+        p.e12 * m.e3i - p.e13 * m.e2i + p.e23 * m.e1i + p.e1i * m.e23 - p.e2i * m.e13
+            + p.e3i * m.e12
+            + p.e123i * m.scalar,
+    )
 }
 
 /// Direct kinematics (eq. 10): the joint motors, the placements and the tool frame, point

@@ -8,3 +8,4 @@
 
 pub mod forward_kinematics;
 pub mod jacobian;
+mod sincos;
