@@ -228,11 +228,11 @@ fn copy_kinematics(outer: &mut Data, inner: &Data) {
     outer.tool_motor = inner.tool_motor;
     outer.tool_point = inner.tool_point;
     outer.tool_line = inner.tool_line;
-    outer.rotations.copy_from_slice(&inner.rotations);
     // Everything above is current: the lazy passes of the outer workspace have nothing to do.
     outer.fk_generation = inner.fk_generation;
     outer.tool_generation = inner.fk_generation;
     outer.axes_generation = inner.fk_generation;
+    outer.coms_generation = inner.fk_generation;
 }
 
 fn copy_velocities(outer: &mut Data, inner: &Data) {

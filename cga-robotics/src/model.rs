@@ -61,6 +61,7 @@
 
 use crate::cga::{up, Line, Motor, Point};
 use crate::chain::{Chain, ChainError, JointKind};
+pub(crate) use crate::dynamics::spatial::{SpatialInertia, Sym3, Wrench};
 use crate::mimic::{MimicData, MimicMap, MimicModel};
 use crate::urdf::UrdfError;
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point3, Vector3, Vector6};
@@ -143,6 +144,8 @@ pub struct Model {
     masses: Vec<f64>,
     coms: Vec<Point>,
     inertias: Vec<Matrix3<f64>>,
+    /// The same inertias, symmetric storage (what the dynamics rotate).
+    pub(crate) inertias_sym: Vec<Sym3>,
     tool_name: String,
     tool_frame: Motor,
     tool_point: Point,
@@ -209,6 +212,11 @@ impl Model {
             masses: chain.bodies.iter().map(|b| b.mass).collect(),
             coms: chain.bodies.iter().map(|b| up(&b.com)).collect(),
             inertias: chain.bodies.iter().map(|b| b.inertia).collect(),
+            inertias_sym: chain
+                .bodies
+                .iter()
+                .map(|b| Sym3::from_matrix(&b.inertia))
+                .collect(),
             tool_name: chain.tool.name.clone(),
             tool_frame: Motor::from_isometry(&chain.tool.pose),
             tool_point: up(&tool_point),
@@ -370,84 +378,6 @@ impl Model {
     }
 }
 
-/// A spatial force (wrench) in the world frame: the moment about the origin and the force.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(crate) struct Wrench {
-    pub(crate) moment: Vector3<f64>,
-    pub(crate) force: Vector3<f64>,
-}
-
-impl Wrench {
-    #[inline]
-    pub(crate) fn add(self, o: Wrench) -> Wrench {
-        Wrench {
-            moment: self.moment + o.moment,
-            force: self.force + o.force,
-        }
-    }
-
-    /// The power pairing `S · F = ω · n + v · f` with a screw bivector.
-    #[inline]
-    pub(crate) fn pair(&self, s: &Line) -> f64 {
-        let w = s.direction();
-        w.dot(&self.moment) + s.e1i * self.force.x + s.e2i * self.force.y + s.e3i * self.force.z
-    }
-}
-
-/// A rigid body's spatial inertia about the world origin in world axes: mass `m`, first
-/// moment `h = m c`, rotational inertia about the origin `I_O = R I_c Rᵀ + m(|c|² 1 − c cᵀ)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct SpatialInertia {
-    pub(crate) mass: f64,
-    pub(crate) h: Vector3<f64>,
-    pub(crate) i_o: Matrix3<f64>,
-}
-
-impl Default for SpatialInertia {
-    fn default() -> Self {
-        SpatialInertia {
-            mass: 0.0,
-            h: Vector3::zeros(),
-            i_o: Matrix3::zeros(),
-        }
-    }
-}
-
-impl SpatialInertia {
-    #[inline]
-    pub(crate) fn add(&self, o: &SpatialInertia) -> SpatialInertia {
-        SpatialInertia {
-            mass: self.mass + o.mass,
-            h: self.h + o.h,
-            i_o: self.i_o + o.i_o,
-        }
-    }
-
-    /// The momentum wrench `𝕀 V` of a twist `V` (a screw bivector): `n = I_O ω + h × v`,
-    /// `f = m v − h × ω`.
-    #[inline]
-    pub(crate) fn apply(&self, s: &Line) -> Wrench {
-        let w = s.direction();
-        let v = s.moment();
-        Wrench {
-            moment: self.i_o * w + self.h.cross(&v),
-            force: v * self.mass - self.h.cross(&w),
-        }
-    }
-
-    /// The 6×6 matrix in `(ω, v)` / `(n, f)` order.
-    pub(crate) fn matrix(&self) -> Matrix6<f64> {
-        let mut m = Matrix6::zeros();
-        let hx = self.h.cross_matrix();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i_o);
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
-        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
-        m.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(Matrix3::identity() * self.mass));
-        m
-    }
-}
-
 /// The reusable workspace of the algorithms: every buffer sized once for one [`Model`].
 ///
 /// Each algorithm fills some of these and returns a reference to its main output; the
@@ -490,11 +420,11 @@ pub struct Data {
     pub(crate) tool_motor: Motor,
     pub(crate) tool_point: Point,
     pub(crate) tool_line: Line,
-    pub(crate) rotations: Vec<Matrix3<f64>>,
     /// Incremented by every placements pass; the derived fields compare against it.
     pub(crate) fk_generation: u64,
     pub(crate) tool_generation: u64,
     pub(crate) axes_generation: u64,
+    pub(crate) coms_generation: u64,
     // jacobians
     pub(crate) point_jacobian: Vec<Point>,
     pub(crate) line_jacobian: Vec<Line>,
@@ -512,7 +442,6 @@ pub struct Data {
     // dynamics
     pub(crate) inertias: Vec<SpatialInertia>,
     pub(crate) inertia_generation: u64,
-    pub(crate) composite: Vec<SpatialInertia>,
     pub(crate) wrenches: Vec<Wrench>,
     pub(crate) mass_matrix: DMatrix<f64>,
     pub(crate) tau: DVector<f64>,
@@ -552,10 +481,10 @@ impl Data {
             tool_motor: model.tool_frame,
             tool_point: model.tool_point,
             tool_line: model.tool_line,
-            rotations: vec![Matrix3::identity(); n],
             fk_generation: 0,
             tool_generation: 0,
             axes_generation: 0,
+            coms_generation: 0,
             point_jacobian: vec![Point::zero(); n],
             line_jacobian: vec![zero_line; n],
             jacobian: DMatrix::zeros(6, n),
@@ -570,7 +499,6 @@ impl Data {
             pose_jacobian_dot: DMatrix::zeros(6, n),
             inertias: vec![SpatialInertia::default(); n],
             inertia_generation: u64::MAX,
-            composite: vec![SpatialInertia::default(); n],
             wrenches: vec![Wrench::default(); n],
             mass_matrix: DMatrix::zeros(n, n),
             tau: DVector::zeros(n),
@@ -763,37 +691,6 @@ impl Data {
     /// triangle unspecified).
     pub fn mass_matrix_cholesky(&self) -> &DMatrix<f64> {
         &self.cholesky
-    }
-
-    /// Recomputes the bodies' spatial inertias for the current pose if the last placements
-    /// pass has not been seen yet (the axes and centres of mass first, if needed).
-    pub(crate) fn ensure_inertias(&mut self, model: &Model) {
-        if self.inertia_generation == self.fk_generation {
-            return;
-        }
-        self.ensure_axes(model);
-        let n = self.nq;
-        let (rots, coms, masses, inertias0) = (
-            &self.rotations[..n],
-            &self.coms[..n],
-            &model.masses[..n],
-            &model.inertias[..n],
-        );
-        let out = &mut self.inertias[..n];
-        for i in 0..n {
-            let r = &rots[i];
-            let c = Vector3::new(coms[i].e1, coms[i].e2, coms[i].e3);
-            let m = masses[i];
-            let ri = r * inertias0[i];
-            let i_c = ri * r.transpose();
-            let i_o = i_c + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m;
-            out[i] = SpatialInertia {
-                mass: m,
-                h: c * m,
-                i_o,
-            };
-        }
-        self.inertia_generation = self.fk_generation;
     }
 }
 

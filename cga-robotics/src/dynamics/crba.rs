@@ -16,9 +16,8 @@
 //! `𝕀^c_i = Σ_{k≥i} 𝕀_k` (a plain sum: everything is in world axes), `M_ij = S'_j · 𝕀^c_i S'_i`
 //! for `j ≤ i`, the power pairing of an axis with the momentum wrench of another.
 
-use crate::cga::Point;
+use crate::cga::{Line, Point};
 use crate::forward_kinematics::placements;
-use crate::linalg::mirror_upper_to_lower;
 use crate::model::{Data, Model, SpatialInertia};
 use nalgebra::{DMatrix, Vector3};
 
@@ -31,19 +30,31 @@ pub fn crba_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DMatri
     }
     data.ensure_inertias(model);
     let n = model.nq();
+    composite_columns(
+        &data.inertias[..n],
+        &data.axes[..n],
+        &mut data.mass_matrix.as_mut_slice()[..n * n],
+    );
+    &data.mass_matrix
+}
+
+/// The composite inertias `𝕀^c_i` from the tool backwards, each column `M_ji = S'_j · 𝕀^c_i S'_i`
+/// (`j ≤ i`) written into the column-major `mass` and mirrored into row `i`.
+#[inline]
+fn composite_columns(inertias: &[SpatialInertia], axes: &[Line], mass: &mut [f64]) {
+    let n = axes.len();
+    let inertias = &inertias[..n];
+    let mass = &mut mass[..n * n];
     let mut comp = SpatialInertia::default();
     for i in (0..n).rev() {
-        comp = comp.add(&data.inertias[i]);
-        data.composite[i] = comp;
-        let f = comp.apply(&data.axes[i]);
-        // column i (contiguous) for j ≤ i; the lower triangle is mirrored below
-        let col = &mut data.mass_matrix.column_mut(i);
-        for (j, s) in data.axes[..=i].iter().enumerate() {
-            col[j] = f.pair(s);
+        comp = comp.add(&inertias[i]);
+        let f = comp.apply(&axes[i]);
+        for (j, s) in axes[..=i].iter().enumerate() {
+            let m = f.pair(s);
+            mass[i * n + j] = m;
+            mass[j * n + i] = m;
         }
     }
-    mirror_upper_to_lower(&mut data.mass_matrix);
-    &data.mass_matrix
 }
 
 /// The placements then [`crba_from_kinematics`]: the mass matrix `M(q)`.
@@ -59,7 +70,9 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
 /// The mass matrix as the corrected paper formula reads it,
 /// `Σ_i m_i J_viᵀ J_vi + J_ωiᵀ (R_i I_i R_iᵀ) J_ωi` with `J_vi` column `j ≤ i` the Euclidean
 /// part of `x'_cm,i · S'_j` and `J_ωi` column `j` the direction of `S'_j`, from the kinematics
-/// in `data`, written into `out` (n×n). O(n³); a cross-check of [`crba`].
+/// and centres of mass in `data` (current after [`crba`] or
+/// [`update_axes_and_coms`](crate::forward_kinematics::update_axes_and_coms)), written into
+/// `out` (n×n). O(n³); a cross-check of [`crba`].
 ///
 /// # Panics
 ///

@@ -22,7 +22,7 @@ pub fn gravity_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DVe
     if let Some(mm) = model.mimic_model() {
         return crate::mimic::gravity_from_kinematics(mm, data);
     }
-    data.ensure_axes(model);
+    data.ensure_axes_and_coms(model);
     let n = model.nq();
     let a = -model.gravity();
     let masses = model.masses();

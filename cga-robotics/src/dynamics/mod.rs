@@ -9,3 +9,4 @@ pub mod crba;
 pub mod forward_dynamics;
 pub mod gravity;
 pub mod rnea;
+pub(crate) mod spatial;

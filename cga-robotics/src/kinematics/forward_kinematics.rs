@@ -36,7 +36,7 @@
 use super::sincos::{self, LANES};
 use crate::cga::{Line, Motor, MotorAction, Point};
 use crate::chain::JointKind;
-use crate::model::{check_len, Data, Model};
+use crate::model::{check_len, Data, Model, SpatialInertia};
 use ga::Commutator;
 use nalgebra::Vector3;
 
@@ -226,13 +226,13 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
 /// If `q.len() != model.nq()`.
 pub fn forward_kinematics_full(model: &Model, data: &mut Data, q: &[f64]) {
     forward_kinematics(model, data, q);
-    data.ensure_axes(model);
+    data.ensure_axes_and_coms(model);
 }
 
 /// The screw axes `S'_j` and the centres of mass `X'_cm,i` in the pose of the last
 /// [`placements`] ([`Data::axes`], [`Data::coms`]); nothing is done if they are current.
 pub fn update_axes_and_coms(model: &Model, data: &mut Data) {
-    data.ensure_axes(model);
+    data.ensure_axes_and_coms(model);
 }
 
 impl Data {
@@ -262,27 +262,90 @@ impl Data {
         self.tool_generation = self.fk_generation;
     }
 
-    /// The axes, centres of mass and body rotations for the current placements, if not
-    /// current.
+    /// The screw axes for the current placements, if not current.
     pub(crate) fn ensure_axes(&mut self, model: &Model) {
-        if self.axes_generation == self.fk_generation {
-            return;
+        if self.axes_generation != self.fk_generation {
+            self.body_pass::<true, false, false>(model);
         }
+    }
+
+    /// The axes and the centres of mass for the current placements, if not current.
+    pub(crate) fn ensure_axes_and_coms(&mut self, model: &Model) {
+        let axes = self.axes_generation != self.fk_generation;
+        let coms = self.coms_generation != self.fk_generation;
+        match (axes, coms) {
+            (true, true) => self.body_pass::<true, true, false>(model),
+            (true, false) => self.body_pass::<true, false, false>(model),
+            (false, true) => self.body_pass::<false, true, false>(model),
+            (false, false) => {}
+        }
+    }
+
+    /// The axes, the centres of mass and the bodies' spatial inertias about the origin for
+    /// the current placements, whichever are not current, in one pass over the bodies.
+    pub(crate) fn ensure_inertias(&mut self, model: &Model) {
+        if self.inertia_generation == self.fk_generation {
+            return self.ensure_axes_and_coms(model);
+        }
+        let axes = self.axes_generation != self.fk_generation;
+        let coms = self.coms_generation != self.fk_generation;
+        match (axes, coms) {
+            (true, _) => self.body_pass::<true, true, true>(model),
+            (false, true) => self.body_pass::<false, true, true>(model),
+            (false, false) => self.body_pass::<false, false, true>(model),
+        }
+    }
+
+    /// One pass over the bodies for the current placements `P_i`: the axes
+    /// `S'_i = P_i >> S_i` (`AXES`), the centres of mass `P_i >> X_cm,i` (`COMS`), the
+    /// spatial inertias (`INERTIAS`, from the centres of mass of this pass or the current
+    /// ones), each through the placement's action `x ↦ R x + t`.
+    #[inline]
+    fn body_pass<const AXES: bool, const COMS: bool, const INERTIAS: bool>(
+        &mut self,
+        model: &Model,
+    ) {
         let n = self.nq;
-        let (axes0, coms0) = (&model.axes()[..n], &model.coms()[..n]);
         let placements = &self.placements[..n];
-        let (axes, coms, rots) = (
+        let (axes0, coms0) = (&model.axes()[..n], &model.coms()[..n]);
+        let (masses, inertias0) = (&model.masses()[..n], &model.inertias_sym[..n]);
+        let (axes, coms, inertias) = (
             &mut self.axes[..n],
             &mut self.coms[..n],
-            &mut self.rotations[..n],
+            &mut self.inertias[..n],
         );
         for i in 0..n {
-            let a = motor_action(&placements[i]);
-            axes[i] = act_line(&a, &axes0[i]);
-            coms[i] = act_point(&a, &coms0[i]);
-            rots[i] = a.rotation;
+            let p = &placements[i];
+            let a = MotorAction {
+                rotation: p.rotation_matrix(),
+                translation: if AXES || COMS {
+                    motor_translation(p)
+                } else {
+                    Vector3::zeros()
+                },
+            };
+            if AXES {
+                axes[i] = act_line(&a, &axes0[i]);
+            }
+            if COMS {
+                coms[i] = act_point(&a, &coms0[i]);
+            }
+            if INERTIAS {
+                let c = Vector3::new(coms[i].e1, coms[i].e2, coms[i].e3);
+                let i_c = inertias0[i].rotated(&a.rotation);
+                inertias[i] = SpatialInertia::from_com(masses[i], &c, &i_c);
+            }
         }
-        self.axes_generation = self.fk_generation;
+        let g = self.fk_generation;
+        if AXES {
+            self.axes_generation = g;
+        }
+        if COMS {
+            self.coms_generation = g;
+        }
+        if INERTIAS {
+            self.inertia_generation = g;
+        }
     }
 }
 
