@@ -387,8 +387,9 @@ impl Model {
 ///   placements `P_i` only;
 /// * [`forward_kinematics`](crate::forward_kinematics::forward_kinematics): those and the
 ///   tool frame, point and line;
-/// * [`update_axes_and_coms`](crate::forward_kinematics::update_axes_and_coms) (and every
-///   routine below, on demand): the world axes `S'_j` and the centres of mass;
+/// * [`update_axes_and_coms`](crate::forward_kinematics::update_axes_and_coms): the world
+///   axes `S'_j` and the centres of mass (the routines below bring the axes up to date on
+///   demand, the gravity the centres of mass too);
 ///   [`forward_kinematics_full`](crate::forward_kinematics::forward_kinematics_full): all
 ///   the kinematic fields at once;
 /// * [`jacobians_from_kinematics`](crate::jacobian::jacobians_from_kinematics): the paper's

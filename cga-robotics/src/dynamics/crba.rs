@@ -17,7 +17,7 @@
 //! for `j ≤ i`, the power pairing of an axis with the momentum wrench of another.
 
 use crate::cga::{Line, Point};
-use crate::forward_kinematics::placements;
+use crate::forward_kinematics::{act_point, motor_action, placements};
 use crate::model::{Data, Model, SpatialInertia};
 use nalgebra::{DMatrix, Vector3};
 
@@ -70,9 +70,10 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
 /// The mass matrix as the corrected paper formula reads it,
 /// `Σ_i m_i J_viᵀ J_vi + J_ωiᵀ (R_i I_i R_iᵀ) J_ωi` with `J_vi` column `j ≤ i` the Euclidean
 /// part of `x'_cm,i · S'_j` and `J_ωi` column `j` the direction of `S'_j`, from the kinematics
-/// and centres of mass in `data` (current after [`crba`] or
-/// [`update_axes_and_coms`](crate::forward_kinematics::update_axes_and_coms)), written into
-/// `out` (n×n). O(n³); a cross-check of [`crba`].
+/// placements and axes in `data` (the axes are current after [`crba`],
+/// [`update_axes_and_coms`](crate::forward_kinematics::update_axes_and_coms) or the Jacobians;
+/// the centres of mass are moved here), written into `out` (n×n). O(n³); a cross-check of
+/// [`crba`].
 ///
 /// # Panics
 ///
@@ -86,7 +87,7 @@ pub fn mass_matrix_paper_form(model: &Model, data: &Data, out: &mut DMatrix<f64>
     assert_eq!(out.shape(), (n, n), "out must be {n}×{n}");
     out.fill(0.0);
     for i in 0..n {
-        let x = data.coms[i];
+        let x = act_point(&motor_action(&data.placements[i]), &model.coms()[i]);
         let m = model.masses()[i];
         let r = data.placements[i].rotation_matrix();
         let iw = r * model.inertias()[i] * r.transpose();

@@ -281,25 +281,23 @@ impl Data {
         }
     }
 
-    /// The axes, the centres of mass and the bodies' spatial inertias about the origin for
-    /// the current placements, whichever are not current, in one pass over the bodies.
+    /// The axes and the bodies' spatial inertias about the origin for the current
+    /// placements, whichever are not current, in one pass over the bodies.
     pub(crate) fn ensure_inertias(&mut self, model: &Model) {
-        if self.inertia_generation == self.fk_generation {
-            return self.ensure_axes_and_coms(model);
-        }
         let axes = self.axes_generation != self.fk_generation;
-        let coms = self.coms_generation != self.fk_generation;
-        match (axes, coms) {
-            (true, _) => self.body_pass::<true, true, true>(model),
-            (false, true) => self.body_pass::<false, true, true>(model),
-            (false, false) => self.body_pass::<false, false, true>(model),
+        let inertias = self.inertia_generation != self.fk_generation;
+        match (axes, inertias) {
+            (true, true) => self.body_pass::<true, false, true>(model),
+            (true, false) => self.body_pass::<true, false, false>(model),
+            (false, true) => self.body_pass::<false, false, true>(model),
+            (false, false) => {}
         }
     }
 
     /// One pass over the bodies for the current placements `P_i`: the axes
     /// `S'_i = P_i >> S_i` (`AXES`), the centres of mass `P_i >> X_cm,i` (`COMS`), the
-    /// spatial inertias (`INERTIAS`, from the centres of mass of this pass or the current
-    /// ones), each through the placement's action `x ↦ R x + t`.
+    /// spatial inertias (`INERTIAS`, about the centre of mass `R c + t`), each through the
+    /// placement's action `x ↦ R x + t`.
     #[inline]
     fn body_pass<const AXES: bool, const COMS: bool, const INERTIAS: bool>(
         &mut self,
@@ -318,11 +316,7 @@ impl Data {
             let p = &placements[i];
             let a = MotorAction {
                 rotation: p.rotation_matrix(),
-                translation: if AXES || COMS {
-                    motor_translation(p)
-                } else {
-                    Vector3::zeros()
-                },
+                translation: motor_translation(p),
             };
             if AXES {
                 axes[i] = act_line(&a, &axes0[i]);
@@ -331,7 +325,8 @@ impl Data {
                 coms[i] = act_point(&a, &coms0[i]);
             }
             if INERTIAS {
-                let c = Vector3::new(coms[i].e1, coms[i].e2, coms[i].e3);
+                let c0 = &coms0[i];
+                let c = a.rotation * Vector3::new(c0.e1, c0.e2, c0.e3) + a.translation;
                 let i_c = inertias0[i].rotated(&a.rotation);
                 inertias[i] = SpatialInertia::from_com(masses[i], &c, &i_c);
             }
