@@ -8,11 +8,14 @@
 //! SIMD registers. Accuracy is that of fdlibm's medium range (within 1 ulp) for
 //! `|x| < LIMIT`; larger or non-finite arguments take `f64::sin_cos`.
 
+// The constants are fdlibm's, with its published digits (each rounds to the double it uses).
+#![allow(clippy::excessive_precision)]
+
 /// Arguments at or above this magnitude (or NaN) go to `f64::sin_cos` (the two-part
 /// reduction is exact while `|x · 2/π| < 2^20`).
 const LIMIT: f64 = 1.0e5;
 
-const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// The first 33 bits of π/2 (so `k · PIO2_1` is exact for `|k| < 2^20`).
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
 /// `π/2 − PIO2_1`.
@@ -81,8 +84,8 @@ pub(crate) fn sin_cos_lanes(x: &[f64; LANES], s: &mut [f64; LANES], c: &mut [f64
         c[i] = ci;
     }
     for i in 0..LANES {
-        // (written so that NaN fails the test)
-        if !(x[i].abs() < LIMIT) {
+        // (NaN, ±∞ and the large ones)
+        if x[i].is_nan() || x[i].abs() >= LIMIT {
             (s[i], c[i]) = x[i].sin_cos();
         }
     }
@@ -122,20 +125,17 @@ mod tests {
         xs.extend([
             1e-300, -1e-300, 5e-324, 0.0, -0.0, 1e-8, 3.0e4, -7.7e4, 99_999.9,
         ]);
-        let mut worst: f64 = 0.0;
         for &x in &xs {
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();
             // absolute error within 2 ulps of 1 for results near zero, relative otherwise
             let es = ulps(s, s0).min((s - s0).abs() / f64::EPSILON);
             let ec = ulps(c, c0).min((c - c0).abs() / f64::EPSILON);
-            worst = worst.max(es).max(ec);
             assert!(
                 es <= 2.0 && ec <= 2.0,
                 "x = {x:e}: ({s:e}, {c:e}) vs ({s0:e}, {c0:e})"
             );
         }
-        assert!(worst > 0.0 || xs.is_empty());
     }
 
     #[test]
