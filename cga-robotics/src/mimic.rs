@@ -223,6 +223,9 @@ fn split<R>(data: &mut Data, f: impl FnOnce(&mut Data, &mut MimicData) -> R) -> 
 fn copy_kinematics(outer: &mut Data, inner: &Data) {
     outer.joint_motors.copy_from_slice(&inner.joint_motors);
     outer.placements.copy_from_slice(&inner.placements);
+    outer
+        .placement_lanes
+        .copy_from_slice(&inner.placement_lanes);
     outer.axes.copy_from_slice(&inner.axes);
     outer.coms.copy_from_slice(&inner.coms);
     outer.tool_motor = inner.tool_motor;

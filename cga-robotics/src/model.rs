@@ -62,6 +62,7 @@
 use crate::cga::{up, Line, Motor, Point};
 use crate::chain::{Chain, ChainError, JointKind};
 pub(crate) use crate::dynamics::spatial::{SpatialInertia, Sym3, Wrench};
+use crate::kinematics::bodies::{BodyLanes, MotorLanes, IDENTITY_LANES};
 use crate::mimic::{MimicData, MimicMap, MimicModel};
 use crate::urdf::UrdfError;
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point3, Vector3, Vector6};
@@ -146,6 +147,8 @@ pub struct Model {
     inertias: Vec<Matrix3<f64>>,
     /// The same inertias, symmetric storage (what the dynamics rotate).
     pub(crate) inertias_sym: Vec<Sym3>,
+    /// The per-body constants four bodies side by side (the per-body pass).
+    pub(crate) body_lanes: Vec<BodyLanes>,
     tool_name: String,
     tool_frame: Motor,
     tool_point: Point,
@@ -193,7 +196,7 @@ impl Model {
             })
             .collect();
         let tool_point = chain.tool.point();
-        Model {
+        let mut model = Model {
             name: chain.name.clone(),
             joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
             kinds: chain.joints.iter().map(|j| j.kind).collect(),
@@ -223,7 +226,11 @@ impl Model {
             tool_line: Line::from_point_direction(&tool_point, &chain.tool.z_axis()),
             gravity,
             mimic: None,
-        }
+            body_lanes: Vec::new(),
+        };
+        model.body_lanes =
+            BodyLanes::groups(&model.axes, &model.coms, &model.masses, &model.inertias_sym);
+        model
     }
 
     /// The paper's 5-DOF arm ([`Chain::paper_arm`]) with gravity `(0, −9.81, 0)` m/s²
@@ -416,6 +423,8 @@ pub struct Data {
     // forward kinematics
     pub(crate) joint_motors: Vec<Motor>,
     pub(crate) placements: Vec<Motor>,
+    /// The placements four bodies side by side (the per-body pass).
+    pub(crate) placement_lanes: Vec<MotorLanes>,
     pub(crate) axes: Vec<Line>,
     pub(crate) coms: Vec<Point>,
     pub(crate) tool_motor: Motor,
@@ -477,6 +486,7 @@ impl Data {
             nq: n,
             joint_motors: vec![Motor::one(); n],
             placements: vec![Motor::one(); n],
+            placement_lanes: vec![IDENTITY_LANES; n.div_ceil(4)],
             axes: model.axes.clone(),
             coms: model.coms.clone(),
             tool_motor: model.tool_frame,

@@ -89,7 +89,8 @@ impl Sym3 {
     /// `R S Rᵀ` for a rotation matrix `R`, in 34 products (Pinocchio's `Symmetric3::rotate`):
     /// `S = zz 1 + L` with `L` zero in its last diagonal entry, `R (zz 1) Rᵀ = zz 1`, and of
     /// `R L Rᵀ` only the entries that orthogonality does not give for free are multiplied out.
-    #[inline]
+    /// (The per-body pass computes the same four bodies at a time; this is its reference.)
+    #[cfg(test)]
     pub(crate) fn rotated(&self, r: &Matrix3<f64>) -> Sym3 {
         let (l00, l11) = (self.xx - self.zz, self.yy - self.zz);
         let (l20, l21) = (2.0 * self.xz, 2.0 * self.yz);
@@ -133,7 +134,8 @@ pub(crate) struct SpatialInertia {
 impl SpatialInertia {
     /// The inertia of a body of mass `m` with its centre of mass at `c` and rotational
     /// inertia `i_c` about it, both in world axes.
-    #[inline]
+    /// (The per-body pass computes the same four bodies at a time; this is its reference.)
+    #[cfg(test)]
     pub(crate) fn from_com(m: f64, c: &Vector3<f64>, i_c: &Sym3) -> SpatialInertia {
         let h = c * m;
         let (hx, hy, hz) = (h.x * c.x, h.y * c.y, h.z * c.z);

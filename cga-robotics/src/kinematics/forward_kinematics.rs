@@ -33,10 +33,11 @@
 //! `Ṡ'_j = ½(S'_j V_{j−1} − V_{j−1} S'_j)` (the commutator: `∂S'_j/∂q_k = S'_j × S'_k` for
 //! `k < j`, the same identity as the paper's line Jacobian).
 
+use super::bodies;
 use super::sincos::{self, LANES};
 use crate::cga::{Line, Motor, MotorAction, Point};
 use crate::chain::JointKind;
-use crate::model::{check_len, Data, Model, SpatialInertia};
+use crate::model::{check_len, Data, Model};
 use ga::Commutator;
 use nalgebra::Vector3;
 
@@ -89,7 +90,7 @@ pub(crate) fn motor_action(m: &Motor) -> MotorAction {
 
 /// `M >> L` for a line (screw bivector) through the motor's action: direction `R n`,
 /// moment `R m + t × R n`.
-#[inline]
+#[cfg(test)]
 pub(crate) fn act_line(a: &MotorAction, l: &Line) -> Line {
     let n = a.rotation * l.direction();
     let m = a.rotation * l.moment() + a.translation.cross(&n);
@@ -137,6 +138,7 @@ pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
     let n = axes.len();
     let (q, kinds, axes) = (&q[..n], &kinds[..n], &axes[..n]);
     let (motors, out) = (&mut data.joint_motors[..n], &mut data.placements[..n]);
+    let lanes = &mut data.placement_lanes[..];
     let mut p = Motor::one();
     let (mut half, mut s, mut c) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
     for start in (0..n).step_by(LANES) {
@@ -155,6 +157,7 @@ pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
             motors[j] = m;
             p = if j == 0 { m } else { compose_joint(&p, &m) };
             out[j] = p;
+            bodies::set_motor(lanes, j, &p);
         }
     }
     data.fk_generation = data.fk_generation.wrapping_add(1);
@@ -304,32 +307,22 @@ impl Data {
         model: &Model,
     ) {
         let n = self.nq;
-        let placements = &self.placements[..n];
-        let (axes0, coms0) = (&model.axes()[..n], &model.coms()[..n]);
-        let (masses, inertias0) = (&model.masses()[..n], &model.inertias_sym[..n]);
+        let groups = self.placement_lanes.iter().zip(&model.body_lanes);
         let (axes, coms, inertias) = (
             &mut self.axes[..n],
             &mut self.coms[..n],
             &mut self.inertias[..n],
         );
-        for i in 0..n {
-            let p = &placements[i];
-            let a = MotorAction {
-                rotation: p.rotation_matrix(),
-                translation: motor_translation(p),
-            };
-            if AXES {
-                axes[i] = act_line(&a, &axes0[i]);
-            }
-            if COMS {
-                coms[i] = act_point(&a, &coms0[i]);
-            }
-            if INERTIAS {
-                let c0 = &coms0[i];
-                let c = a.rotation * Vector3::new(c0.e1, c0.e2, c0.e3) + a.translation;
-                let i_c = inertias0[i].rotated(&a.rotation);
-                inertias[i] = SpatialInertia::from_com(masses[i], &c, &i_c);
-            }
+        for (g, (p, b)) in groups.enumerate() {
+            let (from, count) = (4 * g, 4.min(n - 4 * g));
+            bodies::group::<AXES, COMS, INERTIAS>(
+                p,
+                b,
+                count,
+                &mut axes[from..from + count],
+                &mut coms[from..from + count],
+                &mut inertias[from..from + count],
+            );
         }
         let g = self.fk_generation;
         if AXES {

@@ -6,6 +6,7 @@
 //! moves every joint axis and centre of mass; [`compute_jacobians`](jacobian::compute_jacobians)
 //! builds the paper's point and line Jacobians and the geometric Jacobian from them.
 
+pub(crate) mod bodies;
 pub mod forward_kinematics;
 pub mod jacobian;
 mod sincos;
