@@ -227,6 +227,7 @@ fn copy_kinematics(outer: &mut Data, inner: &Data) {
         .placement_lanes
         .copy_from_slice(&inner.placement_lanes);
     outer.axes.copy_from_slice(&inner.axes);
+    outer.axis_rows.copy_from_slice(&inner.axis_rows);
     outer.coms.copy_from_slice(&inner.coms);
     outer.tool_motor = inner.tool_motor;
     outer.tool_point = inner.tool_point;

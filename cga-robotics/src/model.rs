@@ -62,7 +62,7 @@
 use crate::cga::{up, Line, Motor, Point};
 use crate::chain::{Chain, ChainError, JointKind};
 pub(crate) use crate::dynamics::spatial::{SpatialInertia, Sym3, Wrench};
-use crate::kinematics::bodies::{BodyLanes, MotorLanes, IDENTITY_LANES};
+use crate::kinematics::bodies::{AxisLanes, BodyLanes, MotorLanes, IDENTITY_LANES};
 use crate::mimic::{MimicData, MimicMap, MimicModel};
 use crate::urdf::UrdfError;
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Point3, Vector3, Vector6};
@@ -425,6 +425,8 @@ pub struct Data {
     pub(crate) placements: Vec<Motor>,
     /// The placements four bodies side by side (the per-body pass).
     pub(crate) placement_lanes: Vec<MotorLanes>,
+    /// The axes four bodies side by side (with the axes; read by the CRBA).
+    pub(crate) axis_rows: Vec<AxisLanes>,
     pub(crate) axes: Vec<Line>,
     pub(crate) coms: Vec<Point>,
     pub(crate) tool_motor: Motor,
@@ -487,6 +489,7 @@ impl Data {
             joint_motors: vec![Motor::one(); n],
             placements: vec![Motor::one(); n],
             placement_lanes: vec![IDENTITY_LANES; n.div_ceil(4)],
+            axis_rows: model.body_lanes.iter().map(BodyLanes::axis_rows).collect(),
             axes: model.axes.clone(),
             coms: model.coms.clone(),
             tool_motor: model.tool_frame,

@@ -18,6 +18,7 @@
 
 use crate::cga::{Line, Point};
 use crate::forward_kinematics::{act_point, motor_action, placements};
+use crate::kinematics::bodies::{lanes_in_memory, splat, AxisLanes, L4};
 use crate::model::{Data, Model, SpatialInertia};
 use nalgebra::{DMatrix, Vector3};
 
@@ -33,15 +34,23 @@ pub fn crba_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DMatri
     composite_columns(
         &data.inertias[..n],
         &data.axes[..n],
+        &data.axis_rows,
         &mut data.mass_matrix.as_mut_slice()[..n * n],
     );
     &data.mass_matrix
 }
 
 /// The composite inertias `𝕀^c_i` from the tool backwards, each column `M_ji = S'_j · 𝕀^c_i S'_i`
-/// (`j ≤ i`) written into the column-major `mass` and mirrored into row `i`.
+/// (`j ≤ i`) written into the column-major `mass` and mirrored into row `i`. The pairings of
+/// the wrench `𝕀^c_i S'_i` with the axes are taken four axes at a time, on the axes' rows of
+/// four lanes (`rows`, as the per-body pass leaves them).
 #[inline]
-fn composite_columns(inertias: &[SpatialInertia], axes: &[Line], mass: &mut [f64]) {
+fn composite_columns(
+    inertias: &[SpatialInertia],
+    axes: &[Line],
+    rows: &[AxisLanes],
+    mass: &mut [f64],
+) {
     let n = axes.len();
     let inertias = &inertias[..n];
     let mass = &mut mass[..n * n];
@@ -49,10 +58,22 @@ fn composite_columns(inertias: &[SpatialInertia], axes: &[Line], mass: &mut [f64
     for i in (0..n).rev() {
         comp = comp.add(&inertias[i]);
         let f = comp.apply(&axes[i]);
-        for (j, s) in axes[..=i].iter().enumerate() {
-            let m = f.pair(s);
-            mass[i * n + j] = m;
-            mass[j * n + i] = m;
+        let (fm, ff) = (f.moment, f.force);
+        // S · F over the line coefficients (e12, e13, e23, e1i, e2i, e3i)
+        let c = [fm.z, -fm.y, fm.x, ff.x, ff.y, ff.z].map(splat);
+        for (g, r) in rows[..=i / 4].iter().enumerate() {
+            let acc = c[0] * L4(r[0])
+                + c[1] * L4(r[1])
+                + c[2] * L4(r[2])
+                + c[3] * L4(r[3])
+                + c[4] * L4(r[4])
+                + c[5] * L4(r[5]);
+            let [v] = lanes_in_memory([acc]);
+            for (l, &m) in v.iter().enumerate().take((i + 1 - 4 * g).min(4)) {
+                let j = 4 * g + l;
+                mass[i * n + j] = m;
+                mass[j * n + i] = m;
+            }
         }
     }
 }

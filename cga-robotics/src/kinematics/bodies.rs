@@ -53,13 +53,17 @@ impl Neg for L4 {
 }
 
 #[inline(always)]
-fn splat(x: f64) -> L4 {
+pub(crate) fn splat(x: f64) -> L4 {
     L4([x; 4])
 }
 
 /// The coefficients `(scalar, e12, e13, e23, e1i, e2i, e3i, e123i)` of four placements, one
 /// row of four lanes per coefficient.
 pub(crate) type MotorLanes = [[f64; 4]; 8];
+
+/// The coefficients `(e12, e13, e23, e1i, e2i, e3i)` of four lines, one row of four lanes
+/// per coefficient.
+pub(crate) type AxisLanes = [[f64; 4]; 6];
 
 /// The identity placements of a group.
 pub(crate) const IDENTITY_LANES: MotorLanes = {
@@ -90,6 +94,11 @@ pub(crate) struct BodyLanes {
 }
 
 impl BodyLanes {
+    /// The group's axes at `q = 0`.
+    pub(crate) fn axis_rows(&self) -> AxisLanes {
+        self.axis
+    }
+
     /// The groups of four bodies of a model (the last one padded with massless bodies).
     pub(crate) fn groups(
         axes: &[Line],
@@ -131,7 +140,7 @@ impl BodyLanes {
 /// (`black_box` keeps them in memory: without it the compiler forwards every lane to its
 /// per-body store and, with no row stored whole, leaves the arithmetic scalar.)
 #[inline(always)]
-fn lanes_in_memory<const K: usize>(o: [L4; K]) -> [[f64; 4]; K] {
+pub(crate) fn lanes_in_memory<const K: usize>(o: [L4; K]) -> [[f64; 4]; K] {
     let mut rows = [[0.0; 4]; K];
     for k in 0..K {
         rows[k] = o[k].0;
@@ -159,13 +168,15 @@ fn cross(a: [L4; 3], b: [L4; 3]) -> [L4; 3] {
 
 /// The pass over one group of four bodies (`count` of them real): the axes if `AXES`, the
 /// centres of mass if `COMS`, the spatial inertias if `INERTIAS` (about `R c + t`), written
-/// to the group's entries of `axes`, `coms`, `inertias`.
+/// to the group's entries of `axes`, `coms`, `inertias` (the axes also as rows of four lanes
+/// into `axis_rows`, for the CRBA).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn group<const AXES: bool, const COMS: bool, const INERTIAS: bool>(
     p: &MotorLanes,
     b: &BodyLanes,
     count: usize,
+    axis_rows: &mut AxisLanes,
     axes: &mut [Line],
     coms: &mut [Point],
     inertias: &mut [SpatialInertia],
@@ -213,6 +224,7 @@ pub(crate) fn group<const AXES: bool, const COMS: bool, const INERTIAS: bool>(
             rm[2] + tn[2],
         ];
         let so = lanes_in_memory(o);
+        *axis_rows = so;
         for (l, a) in axes.iter_mut().enumerate().take(count) {
             *a = Line::new(so[0][l], so[1][l], so[2][l], so[3][l], so[4][l], so[5][l]);
         }
@@ -340,12 +352,14 @@ mod tests {
             let mut axes = vec![Line::zero(); n];
             let mut coms = vec![Point::zero(); n];
             let mut inertias = vec![SpatialInertia::default(); n];
+            let mut rows = vec![[[0.0; 4]; 6]; n.div_ceil(4)];
             for (g, (p, b)) in lanes.iter().zip(&groups).enumerate() {
                 let (from, count) = (4 * g, 4.min(n - 4 * g));
                 group::<true, true, true>(
                     p,
                     b,
                     count,
+                    &mut rows[g],
                     &mut axes[from..from + count],
                     &mut coms[from..from + count],
                     &mut inertias[from..from + count],

@@ -313,12 +313,14 @@ impl Data {
             &mut self.coms[..n],
             &mut self.inertias[..n],
         );
+        let rows = &mut self.axis_rows[..];
         for (g, (p, b)) in groups.enumerate() {
             let (from, count) = (4 * g, 4.min(n - 4 * g));
             bodies::group::<AXES, COMS, INERTIAS>(
                 p,
                 b,
                 count,
+                &mut rows[g],
                 &mut axes[from..from + count],
                 &mut coms[from..from + count],
                 &mut inertias[from..from + count],
