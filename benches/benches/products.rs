@@ -27,6 +27,9 @@ use criterion::{black_box, criterion_group, BenchmarkGroup, Criterion};
 use nalgebra as na;
 use std::time::Duration;
 
+#[path = "products/regimes.rs"]
+mod regimes;
+
 ga::algebra! {
     /// Euclidean 3D, for rotor composition.
     pub mod g3 {
@@ -1506,6 +1509,7 @@ fn paired_ratios(only: &[String]) {
     let (qa, qb) = (ia.rotation, ib.rotation);
     let (ra, rb) = (g3_rotor(&qa), g3_rotor(&qb));
     if want("rotor_rotor") {
+        let (ha, hb) = (quat(&qa), quat(&qb));
         push(
             "rotor_rotor",
             "typed",
@@ -1517,7 +1521,7 @@ fn paired_ratios(only: &[String]) {
                     black_box(black_box(ra) * black_box(rb));
                 },
                 || {
-                    black_box(hand::qmul(black_box(quat(&qa)), black_box(quat(&qb))));
+                    black_box(hand::qmul(black_box(ha), black_box(hb)));
                 },
             ),
         );
@@ -1558,6 +1562,207 @@ fn paired_ratios(only: &[String]) {
             ),
         );
     }
+    // The same six products in a batch and in a chain (`products/regimes.rs`), on
+    // `LEN` random motions, each variant checked against nalgebra's composition first.
+    let (isos_a, isos_b): (Vec<_>, Vec<_>) = (0..regimes::LEN)
+        .map(|_| (rng.isometry(), rng.isometry()))
+        .unzip();
+    let chained: Vec<na::Isometry3<f64>> = isos_b
+        .iter()
+        .scan(isos_a[0], |x, b| {
+            *x *= b;
+            Some(*x)
+        })
+        .collect();
+    let iso = |k: usize, chain: bool| {
+        if chain {
+            chained[k]
+        } else {
+            isos_a[k] * isos_b[k]
+        }
+    };
+    let per_product = |mut v: [f64; 5]| {
+        v[0] /= regimes::LEN as f64;
+        v[1] /= regimes::LEN as f64;
+        v
+    };
+    // `regimes!(group, typed inputs, typed value, typed expectation, hand inputs, hand
+    // value, hand expectation, tolerance)`: checks both, then pushes `group/batch` and
+    // `group/chain`.
+    macro_rules! regimes {
+        ($g:expr, ($ta:expr, $tb:expr, $tf:expr), $tv:expr, $te:expr, ($ha:expr, $hb:expr, $hf:expr), $hv:expr, $he:expr, $tol:expr) => {
+            if want($g) {
+                let (ta, tb, ha, hb) = ($ta, $tb, $ha, $hb);
+                regimes::check(
+                    (&ta, &tb, $tf),
+                    $tv,
+                    |k, c| $te(&iso(k, c)),
+                    $tol,
+                    concat!($g, " typed"),
+                );
+                regimes::check(
+                    (&ha, &hb, $hf),
+                    $hv,
+                    |k, c| $he(&iso(k, c)),
+                    $tol,
+                    concat!($g, " hand"),
+                );
+                let (mut to, mut ho) = (ta.clone(), ha.clone());
+                let v = paired(
+                    20,
+                    rounds,
+                    || regimes::batch(&ta, &tb, &mut to, $tf),
+                    || regimes::batch(&ha, &hb, &mut ho, $hf),
+                );
+                push(concat!($g, "/batch"), "typed", "hand", per_product(v));
+                let v = paired(
+                    20,
+                    rounds,
+                    || {
+                        regimes::chain(ta[0], &tb, $tf);
+                    },
+                    || {
+                        regimes::chain(ha[0], &hb, $hf);
+                    },
+                );
+                push(concat!($g, "/chain"), "typed", "hand", per_product(v));
+            }
+        };
+    }
+    let both = |f: &dyn Fn(&na::Isometry3<f64>) -> cga::Motor| -> (Vec<_>, Vec<_>) {
+        (
+            isos_a.iter().map(f).collect(),
+            isos_b.iter().map(f).collect(),
+        )
+    };
+    let (ca, cb) = both(&cga::Motor::from_isometry);
+    let (pa_, pb_) = (
+        isos_a.iter().map(pga_motor).collect::<Vec<_>>(),
+        isos_b.iter().map(pga_motor).collect::<Vec<_>>(),
+    );
+    let (da, db) = (
+        isos_a
+            .iter()
+            .map(hand::DualQuat::from_isometry)
+            .collect::<Vec<_>>(),
+        isos_b
+            .iter()
+            .map(hand::DualQuat::from_isometry)
+            .collect::<Vec<_>>(),
+    );
+    let rot = |i: &na::Isometry3<f64>| g3_rotor(&i.rotation);
+    let hq = |i: &na::Isometry3<f64>| quat(&i.rotation);
+    let (ga_, gb_) = (
+        isos_a.iter().map(rot).collect::<Vec<_>>(),
+        isos_b.iter().map(rot).collect::<Vec<_>>(),
+    );
+    let (qa_, qb_) = (
+        isos_a.iter().map(hq).collect::<Vec<_>>(),
+        isos_b.iter().map(hq).collect::<Vec<_>>(),
+    );
+    let c32 =
+        |m: &cga::Motor| cga::algebra::Motor::<f32>::from_array(arr(m.to_array(), |x| x as f32));
+    let p32 = |m: &pga::Motor| pga::Motor::<f32>::from_array(arr(m.to_array(), |x| x as f32));
+    let g32 = |r: &g3::Rotor| g3::Rotor::<f32>::from_array(arr(r.to_array(), |x| x as f32));
+    let d32 = |d: &hand::DualQuat<f64>| d.cast::<f32>();
+    let q32 = |q: &hand::Quat<f64>| hand::Quat {
+        w: q.w as f32,
+        x: q.x as f32,
+        y: q.y as f32,
+        z: q.z as f32,
+    };
+    let v32 = |v: Vec<f32>| v.into_iter().map(f64::from).collect::<Vec<f64>>();
+    let dq_value = |d: &hand::DualQuat<f64>| d.values();
+    let q_value = |q: &hand::Quat<f64>| vec![q.w, q.x, q.y, q.z];
+    let map = |v: &[cga::Motor]| v.iter().map(c32).collect::<Vec<_>>();
+    regimes!(
+        "motor_motor",
+        (ca.clone(), cb.clone(), |x, y| x * y),
+        |m: &cga::Motor| cga_values(*m),
+        iso_values,
+        (da.clone(), db.clone(), hand::dq_mul),
+        dq_value,
+        iso_values,
+        1e-9
+    );
+    regimes!(
+        "motor_motor_f32",
+        (map(&ca), map(&cb), |x, y| x * y),
+        |m: &cga::algebra::Motor<f32>| cga_values(cga::Motor::from_array(arr(
+            m.to_array(),
+            f64::from
+        ))),
+        iso_values,
+        (
+            da.iter().map(d32).collect::<Vec<_>>(),
+            db.iter().map(d32).collect::<Vec<_>>(),
+            hand::dq_mul
+        ),
+        |d: &hand::DualQuat<f32>| d.cast::<f64>().values(),
+        iso_values,
+        2e-3
+    );
+    regimes!(
+        "pga_motor_motor",
+        (pa_.clone(), pb_.clone(), |x, y| x * y),
+        |m: &pga::Motor| m.to_array().to_vec(),
+        |i: &na::Isometry3<f64>| pga_motor(i).to_array().to_vec(),
+        (da.clone(), db.clone(), hand::dq_mul),
+        dq_value,
+        iso_values,
+        1e-9
+    );
+    regimes!(
+        "pga_motor_motor_f32",
+        (
+            pa_.iter().map(p32).collect::<Vec<_>>(),
+            pb_.iter().map(p32).collect::<Vec<_>>(),
+            |x, y| x * y
+        ),
+        |m: &pga::Motor<f32>| v32(m.to_array().to_vec()),
+        |i: &na::Isometry3<f64>| pga_motor(i).to_array().to_vec(),
+        (
+            da.iter().map(d32).collect::<Vec<_>>(),
+            db.iter().map(d32).collect::<Vec<_>>(),
+            hand::dq_mul
+        ),
+        |d: &hand::DualQuat<f32>| d.cast::<f64>().values(),
+        iso_values,
+        2e-3
+    );
+    regimes!(
+        "rotor_rotor",
+        (ga_.clone(), gb_.clone(), |x, y| x * y),
+        |r: &g3::Rotor| r.to_array().to_vec(),
+        |i: &na::Isometry3<f64>| rot(i).to_array().to_vec(),
+        (qa_.clone(), qb_.clone(), hand::qmul),
+        q_value,
+        |i: &na::Isometry3<f64>| q_value(&hq(i)),
+        1e-9
+    );
+    regimes!(
+        "rotor_rotor_f32",
+        (
+            ga_.iter().map(g32).collect::<Vec<_>>(),
+            gb_.iter().map(g32).collect::<Vec<_>>(),
+            |x, y| x * y
+        ),
+        |r: &g3::Rotor<f32>| v32(r.to_array().to_vec()),
+        |i: &na::Isometry3<f64>| rot(i).to_array().to_vec(),
+        (
+            qa_.iter().map(q32).collect::<Vec<_>>(),
+            qb_.iter().map(q32).collect::<Vec<_>>(),
+            hand::qmul
+        ),
+        |q: &hand::Quat<f32>| vec![
+            f64::from(q.w),
+            f64::from(q.x),
+            f64::from(q.y),
+            f64::from(q.z)
+        ],
+        |i: &na::Isometry3<f64>| q_value(&hq(i)),
+        2e-3
+    );
     if want("batch_points") {
         let pts: Vec<na::Point3<f64>> = (0..1000).map(|_| rng.point()).collect();
         let (mut b1, mut b2) = (pts.clone(), pts);

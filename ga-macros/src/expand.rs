@@ -2,8 +2,7 @@
 //! product between every pair of types as plain arithmetic on the stored blades.
 
 use crate::model::{Model, TypeModel};
-use crate::order;
-use crate::poly::Poly;
+use crate::poly::{self, Poly};
 use ga_core::basis::{Rational, SparseMv};
 use ga_core::blade;
 use ga_core::dense::pack_term;
@@ -150,40 +149,42 @@ impl<'m> Expander<'m> {
         }
     }
 
-    /// [`Self::construct`] for a product `a ∘ b` whose left factor has `na` fields:
-    /// each group of four neighbouring output fields in the term order
-    /// [`order::choose`] picks for it, so that LLVM vectorises them together.
+    /// [`Self::construct`] for a product `a ∘ b` whose left factor has `na` fields, in
+    /// the form LLVM's SLP vectoriser packs best (measured against hand-written
+    /// quaternion and dual-quaternion products in `benches/results/macro_f32.md`):
+    ///
+    /// - every sum is an addition, a term `−aᵢ bⱼ` being `aᵢ · (0 − bⱼ)`. Neighbouring
+    ///   output fields mix signs at the same position of their sums; with `fsub` there,
+    ///   the vectoriser computes both an add and a subtract and blends them (two shuffles
+    ///   under SSE2), while `0 − bⱼ` is computed once per field of `b`, shared by every
+    ///   output, and folds into the shuffle of `b` that position needs anyway. `0 − x` is
+    ///   not `−x` to LLVM (they differ for `x = +0`), so it is not folded back into an
+    ///   `fsub`; the values differ from `−aᵢ bⱼ` at most in the sign of a zero sum.
+    /// - the terms in `aᵢ`-major order, the same in every field, so that each position
+    ///   multiplies one broadcast `aᵢ` by a permutation of `b`.
     fn construct_product(&self, out: Out, polys: &Polys, vars: &[String], na: usize) -> String {
         let Out::Type(i) = out else {
             return self.construct(out, polys, vars);
         };
         let t = self.ty(i);
-        let fields: Vec<Poly> = t
-            .blades
-            .iter()
-            .map(|b| {
-                let p = polys.get(&b.mask).cloned().unwrap_or_default();
-                if b.sign < 0 {
-                    negated(&p)
-                } else {
-                    p
-                }
-            })
-            .collect();
-        let mut s = format!("{} {{ ", t.name);
-        let groups: Vec<Vec<&Poly>> = fields.chunks(4).map(|g| g.iter().collect()).collect();
-        let orders = order::choose(&groups, na);
-        for (g, (group, &ord)) in fields.chunks(4).zip(&orders).enumerate() {
-            for (x, p) in group.iter().enumerate() {
-                let _ = write!(
-                    s,
-                    "{}: {}, ",
-                    t.blades[4 * g + x].field,
-                    p.emit_with(vars, ord)
-                );
-            }
+        let mut neg_vars = BTreeSet::new();
+        let mut fields = String::new();
+        for b in &t.blades {
+            let p = polys.get(&b.mask).cloned().unwrap_or_default();
+            let p = if b.sign < 0 { negated(&p) } else { p };
+            let _ = write!(
+                fields,
+                "{}: {}, ",
+                b.field,
+                p.emit_product(vars, na, &mut neg_vars)
+            );
         }
-        s.push('}');
+        let mut s = String::new();
+        for &j in &neg_vars {
+            let v = &vars[j as usize];
+            let _ = write!(s, "let {} = T::zero() - {v}; ", poly::negated_name(v));
+        }
+        let _ = write!(s, "{} {{ {fields}}}", t.name);
         s
     }
 

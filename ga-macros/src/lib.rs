@@ -11,7 +11,6 @@ mod expand;
 mod fallback;
 mod model;
 mod names;
-mod order;
 mod parse;
 mod poly;
 #[cfg(test)]
