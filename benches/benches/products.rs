@@ -1821,10 +1821,12 @@ fn paired_ratios(only: &[String]) {
             ));
         }
         md.push_str(&format!(
-            "\n{rounds} rounds of {it}-call blocks, A and B alternating (order swapped every \
-             round); medians of the per-round times and ratios. Machine: {}. Load average \
+            "\n{rounds} rounds of {it}-call blocks (`/batch` and `/chain` groups: 20-call \
+             blocks of {} products, times per product), A and B alternating (order swapped \
+             every round); medians of the per-round times and ratios. Machine: {}. Load average \
              (1, 5, 15 min) before: {load_before}; after: {load_after}. Compiler: {}, profile \
              `bench` (opt-level 3, debug = false), RUSTFLAGS = `{}`, target {}.\n",
+            regimes::LEN,
             machine(),
             rustc_version(),
             std::env::var("RUSTFLAGS").unwrap_or_default(),
