@@ -586,6 +586,12 @@ fn sweep_csv_round_trips_at_full_precision_and_checks_its_header() {
     ];
     let path = dir.join("sweep.csv");
     write_sweep_csv(&path, &rows).unwrap();
+    // Written through a temporary file beside it, renamed when complete: nothing else left.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["sweep.csv"]);
     assert_eq!(read_sweep_csv(&path).unwrap(), rows);
     // a wrong header is refused on line 1, naming the file
     std::fs::write(&path, "run,controller,mass\n0,super-twisting,1\n").unwrap();

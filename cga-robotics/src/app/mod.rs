@@ -6,3 +6,8 @@ pub mod plot;
 pub mod scenario;
 #[cfg(feature = "cli")]
 pub mod sweep;
+
+#[cfg(feature = "cli")]
+mod atomic;
+#[cfg(feature = "cli")]
+pub(crate) use atomic::write_atomically;

@@ -278,15 +278,24 @@ pub fn sweep_csv_header(n: usize) -> Vec<String> {
 }
 
 /// Writes `sweep.csv`: one row per run and controller (header [`sweep_csv_header`], every
-/// number at full round-trip precision, `stopped` empty for a run that completed).
+/// number at full round-trip precision, `stopped` empty for a run that completed). The file
+/// is written whole or not at all (a temporary file beside it, renamed when complete).
 pub fn write_sweep_csv(path: &Path, rows: &[SweepRow]) -> Result<(), SweepError> {
     let err = |source| SweepError::Csv {
         path: path.to_path_buf(),
         source,
     };
+    crate::app::write_atomically(
+        path,
+        |tmp| write_rows(tmp, rows).map_err(err),
+        |e| err(e.into()),
+    )
+}
+
+fn write_rows(path: &Path, rows: &[SweepRow]) -> Result<(), csv::Error> {
     let n = rows.first().map_or(0, |r| r.draw.offset.len());
-    let mut w = csv::Writer::from_path(path).map_err(err)?;
-    w.write_record(sweep_csv_header(n)).map_err(err)?;
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record(sweep_csv_header(n))?;
     for r in rows {
         let d = &r.draw;
         let mut rec: Vec<String> = vec![d.run.to_string(), r.controller.to_string()];
@@ -310,9 +319,10 @@ pub fn write_sweep_csv(path: &Path, rows: &[SweepRow]) -> Result<(), SweepError>
         );
         rec.push(r.diverged.to_string());
         rec.push(r.stopped.clone().unwrap_or_default());
-        w.write_record(&rec).map_err(err)?;
+        w.write_record(&rec)?;
     }
-    w.flush().map_err(|e| err(e.into()))
+    w.flush()?;
+    Ok(())
 }
 
 /// Reads a `sweep.csv` written by [`write_sweep_csv`]: the header must be
@@ -675,7 +685,8 @@ fn draw_sweep<DB: DrawingBackend>(
 
 /// Writes `sweep.png` and `sweep.svg` into `dir`: per panel (max position error, max
 /// orientation error for `t ≥ 2 s`, peak torque) a box (quartiles, median, extremes) and the
-/// runs as points, per controller, log scale. Returns the files written.
+/// runs as points, per controller, log scale. Returns the files written; each is written
+/// whole or not at all, like [`write_sweep_csv`].
 pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, PlotError> {
     ensure_font()?;
     let (w, h) = (1500_u32, 560_u32);
@@ -683,15 +694,30 @@ pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, P
         path: path.to_path_buf(),
         message: e.to_string(),
     };
+    let io_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: std::io::Error| PlotError::Draw {
+            message: e.to_string(),
+            path,
+        }
+    };
     let png = dir.join("sweep.png");
-    {
-        let root = BitMapBackend::new(&png, (w, h)).into_drawing_area();
-        draw_sweep(&root, rows, 1).map_err(|e| draw_err(&png, &e))?;
-    }
+    crate::app::write_atomically(
+        &png,
+        |tmp| {
+            let root = BitMapBackend::new(tmp, (w, h)).into_drawing_area();
+            draw_sweep(&root, rows, 1).map_err(|e| draw_err(&png, &e))
+        },
+        io_err(&png),
+    )?;
     let svg = dir.join("sweep.svg");
-    {
-        let root = SVGBackend::new(&svg, (w, h)).into_drawing_area();
-        draw_sweep(&root, rows, 1).map_err(|e| draw_err(&svg, &e))?;
-    }
+    crate::app::write_atomically(
+        &svg,
+        |tmp| {
+            let root = SVGBackend::new(tmp, (w, h)).into_drawing_area();
+            draw_sweep(&root, rows, 1).map_err(|e| draw_err(&svg, &e))
+        },
+        io_err(&svg),
+    )?;
     Ok(vec![png, svg])
 }
