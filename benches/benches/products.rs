@@ -1675,6 +1675,8 @@ fn paired_ratios(only: &[String]) {
     let dq_value = |d: &hand::DualQuat<f64>| d.values();
     let q_value = |q: &hand::Quat<f64>| vec![q.w, q.x, q.y, q.z];
     let map = |v: &[cga::Motor]| v.iter().map(c32).collect::<Vec<_>>();
+    let (da32, db32): (Vec<_>, Vec<_>) =
+        (da.iter().map(d32).collect(), db.iter().map(d32).collect());
     regimes!(
         "motor_motor",
         (ca.clone(), cb.clone(), |x, y| x * y),
@@ -1693,11 +1695,7 @@ fn paired_ratios(only: &[String]) {
             f64::from
         ))),
         iso_values,
-        (
-            da.iter().map(d32).collect::<Vec<_>>(),
-            db.iter().map(d32).collect::<Vec<_>>(),
-            hand::dq_mul
-        ),
+        (da32.clone(), db32.clone(), hand::dq_mul),
         |d: &hand::DualQuat<f32>| d.cast::<f64>().values(),
         iso_values,
         2e-3
@@ -1721,11 +1719,7 @@ fn paired_ratios(only: &[String]) {
         ),
         |m: &pga::Motor<f32>| v32(m.to_array().to_vec()),
         |i: &na::Isometry3<f64>| pga_motor(i).to_array().to_vec(),
-        (
-            da.iter().map(d32).collect::<Vec<_>>(),
-            db.iter().map(d32).collect::<Vec<_>>(),
-            hand::dq_mul
-        ),
+        (da32.clone(), db32.clone(), hand::dq_mul),
         |d: &hand::DualQuat<f32>| d.cast::<f64>().values(),
         iso_values,
         2e-3
