@@ -415,8 +415,12 @@ fn main() {
     let _ = writeln!(
         md,
         "- Criterion 0.5, median of 30 samples (2 s measurement, 0.5 s warm-up), `bench` profile \
-         (opt-level 3, no `-C target-cpu`); inputs random but fixed, passed through `black_box`.\n"
+         (opt-level 3, no `-C target-cpu`); inputs random but fixed, passed through `black_box`."
     );
+    for n in &notes {
+        let _ = writeln!(md, "- {n}");
+    }
+    let _ = writeln!(md);
     let _ = writeln!(
         md,
         "Each table gives the median time of every variant, its 95 % interval, and `typed ÷ this` \
@@ -436,7 +440,10 @@ fn main() {
         "Two readings of each ratio: the criterion medians of the tables below (measured one \
          after the other), and a paired measurement (`products.rs` alternates 2000-call blocks \
          of the two variants for 401 rounds; median of the per-round ratios and its \
-         interquartile range), which cancels most of the drift of a shared, loaded machine.\n"
+         interquartile range), which cancels most of the drift of a shared, loaded machine. \
+         The `/batch` and `/chain` groups alternate 20-call blocks of 256 products (a loop \
+         over arrays, and each product waiting for the last; `products/regimes.rs`), times \
+         per product.\n"
     );
     let _ = writeln!(md, "| Goal | Criterion medians | Paired ratio | Status |");
     let _ = writeln!(md, "| --- | --- | --- | --- |");
