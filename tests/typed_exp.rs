@@ -306,38 +306,21 @@ fn lorentzian_and_degenerate_signatures() {
 /// rotors with a positive scalar part), and `log(exp L) = L` for rotation angles below π.
 #[test]
 fn log_round_trips() {
+    // `exp(log v) = v`, to 1e-12.
+    macro_rules! exp_of_log {
+        ($v:expr, $what:expr) => {{
+            let v = $v;
+            assert_near(&v.log().exp().to_dense(), &v.to_dense(), 1e-12, $what);
+        }};
+    }
     let mut rng = Rng::new(0xe4a3);
     let mut n = 0;
     for _ in 0..20 {
         let t = rng.float(-3.0, 3.0);
-        let r = g22::Rotor::new(t.cos(), t.sin());
-        assert_near(
-            &r.log().exp().to_dense(),
-            &r.to_dense(),
-            1e-12,
-            "G(2,2,0) rotor",
-        );
-        let k = g22::Boost::new(t.cosh(), t.sinh());
-        assert_near(
-            &k.log().exp().to_dense(),
-            &k.to_dense(),
-            1e-12,
-            "G(2,2,0) boost",
-        );
-        let k = g13::Boost::new(t.cosh(), t.sinh());
-        assert_near(
-            &k.log().exp().to_dense(),
-            &k.to_dense(),
-            1e-12,
-            "G(1,3,0) boost",
-        );
-        let k = g111::Boost::new(t.cosh(), t.sinh());
-        assert_near(
-            &k.log().exp().to_dense(),
-            &k.to_dense(),
-            1e-12,
-            "G(1,1,1) boost",
-        );
+        exp_of_log!(g22::Rotor::new(t.cos(), t.sin()), "G(2,2,0) rotor");
+        exp_of_log!(g22::Boost::new(t.cosh(), t.sinh()), "G(2,2,0) boost");
+        exp_of_log!(g13::Boost::new(t.cosh(), t.sinh()), "G(1,3,0) boost");
+        exp_of_log!(g111::Boost::new(t.cosh(), t.sinh()), "G(1,1,1) boost");
         // Mixed: exp of a random so(2,1) bivector (B² of either sign).
         let b = g22::Sub3::from_array(rng.floats(3, 1.0).try_into().unwrap());
         // (|B| ≤ √3 < π: log is the inverse of exp.)
