@@ -33,7 +33,7 @@ use crate::cga::{Line, Point};
 use crate::forward_kinematics::{forward_velocities, placements};
 use crate::model::{Data, Model};
 use ga::Commutator;
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::DMatrix;
 
 /// The point and line Jacobians (CGA columns), the geometric Jacobian, the z-axis Jacobian,
 /// from the placements already in `data` (call
@@ -56,38 +56,21 @@ pub fn jacobians_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d D
         let lj: Line = lp.commutator(s);
         data.point_jacobian[j] = pj;
         data.line_jacobian[j] = lj;
-        write_columns(
-            (&mut data.jacobian, &mut data.jacobian_z),
-            j,
-            pj,
-            s.direction(),
-            lj.direction(),
-        );
+        let w = s.direction();
+        let dz = lj.direction();
+        let mut c = data.jacobian.column_mut(j);
+        c[0] = pj.e1;
+        c[1] = pj.e2;
+        c[2] = pj.e3;
+        c[3] = w.x;
+        c[4] = w.y;
+        c[5] = w.z;
+        let mut c = data.jacobian_z.column_mut(j);
+        c[0] = dz.x;
+        c[1] = dz.y;
+        c[2] = dz.z;
     }
     &data.jacobian
-}
-
-/// Column `j` of a geometric Jacobian (or its derivative) and of the z-axis one: the point
-/// column's `e1, e2, e3` over the rotation axis `w`, and `dz`.
-#[inline]
-fn write_columns(
-    (jacobian, jacobian_z): (&mut DMatrix<f64>, &mut DMatrix<f64>),
-    j: usize,
-    p: Point,
-    w: Vector3<f64>,
-    dz: Vector3<f64>,
-) {
-    let mut c = jacobian.column_mut(j);
-    c[0] = p.e1;
-    c[1] = p.e2;
-    c[2] = p.e3;
-    c[3] = w.x;
-    c[4] = w.y;
-    c[5] = w.z;
-    let mut c = jacobian_z.column_mut(j);
-    c[0] = dz.x;
-    c[1] = dz.y;
-    c[2] = dz.z;
 }
 
 /// The placements then [`jacobians_from_kinematics`] (which moves the tool and the axes).
@@ -155,13 +138,19 @@ pub fn jacobian_time_derivatives<'d>(
         let ljd: Line = lpdot.commutator(s) + lp.commutator(sd);
         data.point_jacobian_dot[j] = pjd;
         data.line_jacobian_dot[j] = ljd;
-        write_columns(
-            (&mut data.jacobian_dot, &mut data.jacobian_z_dot),
-            j,
-            pjd,
-            sd.direction(),
-            ljd.direction(),
-        );
+        let w = sd.direction();
+        let dz = ljd.direction();
+        let mut c = data.jacobian_dot.column_mut(j);
+        c[0] = pjd.e1;
+        c[1] = pjd.e2;
+        c[2] = pjd.e3;
+        c[3] = w.x;
+        c[4] = w.y;
+        c[5] = w.z;
+        let mut c = data.jacobian_z_dot.column_mut(j);
+        c[0] = dz.x;
+        c[1] = dz.y;
+        c[2] = dz.z;
     }
     &data.jacobian_dot
 }
