@@ -491,7 +491,10 @@ fn long_chain(n: usize) -> Model {
                 Translation3::from(origin.coords),
                 UnitQuaternion::identity(),
             ),
+            body: None,
         },
+        parents: Vec::new(),
+        frames: Vec::new(),
         base: None,
     };
     Model::from_chain(&chain, Vector3::new(0.0, 0.0, -9.81)).expect("a valid generated chain")

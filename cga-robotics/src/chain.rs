@@ -156,6 +156,34 @@ pub struct ToolFrame {
     /// the direction of the orientation line `L_p`.
     #[serde(with = "serde_isometry3")]
     pub pose: Isometry3<f64>,
+    /// The body the tool is fixed to; `None`: the last body.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<usize>,
+}
+
+/// What a named [`Frame`] marks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrameKind {
+    /// A URDF link's frame (a body's own link or a link fixed to it).
+    Link,
+    /// A URDF joint's frame (the child link's frame of a fixed or movable joint).
+    Joint,
+}
+
+/// A named frame fixed to a body (or to the base), in the world frame at `q = 0`: every
+/// URDF link and joint is one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// The frame's name (the URDF link or joint name).
+    pub name: String,
+    /// Link or joint frame.
+    pub kind: FrameKind,
+    /// The body it moves with; `None`: the fixed base.
+    pub body: Option<usize>,
+    /// Its pose at `q = 0` (world).
+    #[serde(with = "serde_isometry3")]
+    pub pose: Isometry3<f64>,
 }
 
 impl ToolFrame {
@@ -170,8 +198,13 @@ impl ToolFrame {
     }
 }
 
-/// A serial robot arm: `joints[i]` moves `bodies[i]` and everything after it; all data in the
-/// world frame at `q = 0`.
+/// A robot: a kinematic tree of joints and bodies (a serial arm is the chain in which each
+/// joint hangs from the one before it); all data in the world frame at `q = 0`.
+///
+/// `joints[i]` moves `bodies[i]` and every body below it in the tree. The tree is given by
+/// [`Chain::parents`]: `parents[i]` is the body joint `i` is mounted on (`None`: the fixed
+/// base), always an earlier one, so that the bodies are in topological order (depth-first
+/// from the root for an imported URDF). An empty `parents` is the serial chain.
 ///
 /// `bodies[i]` is the child link of joint `i` with every link attached to it by fixed joints
 /// merged in (total mass, combined centre of mass, combined inertia about it). The base, the
@@ -206,11 +239,19 @@ impl ToolFrame {
 pub struct Chain {
     /// The robot's name.
     pub name: String,
-    /// The movable joints, from the base to the tool.
+    /// The movable joints, each after the one it is mounted on.
     pub joints: Vec<Joint>,
     /// `bodies[i]` is the body moved by `joints[i]` (one body per joint).
     pub bodies: Vec<Body>,
-    /// The tool frame, fixed to the last body.
+    /// The body each joint is mounted on (`None`: the fixed base), an earlier index; empty
+    /// for a serial chain (`parents[i] = i − 1`). See [`Chain::parent`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub parents: Vec<Option<usize>>,
+    /// Named frames fixed to the bodies or the base (every URDF link and joint); may be empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub frames: Vec<Frame>,
+    /// The tool frame (the controller's frame), fixed to [`ToolFrame::body`] (the last body by
+    /// default).
     pub tool: ToolFrame,
     /// The fixed base (the root link and the links fixed to it), if it has mass; not used in
     /// dynamics.
@@ -289,6 +330,34 @@ pub enum ChainError {
         leader: String,
         /// What is wrong.
         problem: &'static str,
+    },
+    /// `parents` is neither empty nor one entry per joint.
+    #[error("the chain has {joints} joints but {parents} parents: give one per joint, or none for a serial chain")]
+    ParentCountMismatch {
+        /// Number of joints.
+        joints: usize,
+        /// Number of parents.
+        parents: usize,
+    },
+    /// A joint is mounted on a body that does not come before it.
+    #[error("joint `{joint}` (index {index}) is mounted on body {parent}, which does not come before it: order the bodies so that every parent comes first")]
+    ParentNotBefore {
+        /// The joint's name.
+        joint: String,
+        /// The parent body it names.
+        parent: usize,
+        /// The joint's index.
+        index: usize,
+    },
+    /// A frame or the tool names a body index the chain does not have.
+    #[error("{item} is fixed to body {body}, but the chain has {bodies} bodies")]
+    UnknownBody {
+        /// The frame or the tool.
+        item: String,
+        /// The body index it names.
+        body: usize,
+        /// The number of bodies.
+        bodies: usize,
     },
     /// A joint's axis direction is zero.
     #[error("joint `{joint}` has a zero axis direction")]
@@ -411,9 +480,40 @@ impl Chain {
                     Translation3::new(-0.5328, 0.25, 0.0),
                     UnitQuaternion::identity(),
                 ),
+                body: None,
             },
+            parents: Vec::new(),
+            frames: Vec::new(),
             base: None,
         }
+    }
+
+    /// The body joint `i` is mounted on (`None`: the fixed base): `parents[i]`, or `i − 1` for
+    /// a serial chain (empty `parents`).
+    ///
+    /// # Panics
+    ///
+    /// If `i` is not a joint index (or `parents` has the wrong length; see
+    /// [`Chain::validate`]).
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        assert!(i < self.joints.len(), "joint {i} of {}", self.joints.len());
+        if self.parents.is_empty() {
+            i.checked_sub(1)
+        } else {
+            self.parents[i]
+        }
+    }
+
+    /// The parent of every joint (see [`Chain::parent`]).
+    pub fn parent_list(&self) -> Vec<Option<usize>> {
+        (0..self.joints.len()).map(|i| self.parent(i)).collect()
+    }
+
+    /// The body the tool is fixed to: [`ToolFrame::body`], or the last body.
+    pub fn tool_body(&self) -> usize {
+        self.tool
+            .body
+            .unwrap_or(self.joints.len().saturating_sub(1))
     }
 
     /// The limits of each joint, in order (`None` for a continuous joint).
@@ -459,6 +559,51 @@ impl Chain {
                 bodies: self.bodies.len(),
             });
         }
+        let n = self.joints.len();
+        if !self.parents.is_empty() && self.parents.len() != n {
+            return Err(ChainError::ParentCountMismatch {
+                joints: n,
+                parents: self.parents.len(),
+            });
+        }
+        for (i, p) in self.parents.iter().enumerate() {
+            if matches!(p, Some(p) if *p >= i) {
+                return Err(ChainError::ParentNotBefore {
+                    joint: self.joints[i].name.clone(),
+                    parent: p.unwrap_or(0),
+                    index: i,
+                });
+            }
+        }
+        if self.tool.body.is_some_and(|b| b >= n) {
+            return Err(ChainError::UnknownBody {
+                item: format!("tool `{}`", self.tool.name),
+                body: self.tool.body.unwrap_or(0),
+                bodies: n,
+            });
+        }
+        let mut frame_names = BTreeSet::new();
+        for f in &self.frames {
+            if f.body.is_some_and(|b| b >= n) {
+                return Err(ChainError::UnknownBody {
+                    item: format!("frame `{}`", f.name),
+                    body: f.body.unwrap_or(0),
+                    bodies: n,
+                });
+            }
+            if !isometry_finite(&f.pose) {
+                return Err(ChainError::NonFinite {
+                    item: format!("frame `{}`", f.name),
+                    field: "pose",
+                });
+            }
+            if !frame_names.insert((f.name.as_str(), f.kind)) {
+                return Err(ChainError::DuplicateName {
+                    name: f.name.clone(),
+                    what: "frames",
+                });
+            }
+        }
         let mut names = BTreeSet::new();
         for j in &self.joints {
             if !names.insert(j.name.as_str()) {
@@ -477,8 +622,8 @@ impl Chain {
                 });
             }
         }
-        // the tool may be named like the last body (it is then that link's frame), not another
-        let last = self.bodies.last().map(|b| b.name.as_str());
+        // the tool may be named like its body (it is then that link's frame), not another
+        let last = self.bodies.get(self.tool_body()).map(|b| b.name.as_str());
         if names.contains(self.tool.name.as_str()) && last != Some(self.tool.name.as_str()) {
             return Err(ChainError::DuplicateName {
                 name: self.tool.name.clone(),
@@ -577,6 +722,7 @@ impl Chain {
     /// joint; this compares the stored points.
     pub fn max_difference(&self, other: &Chain) -> Option<f64> {
         if self.name != other.name
+            || self.parent_list_checked() != other.parent_list_checked()
             || self.joints.len() != other.joints.len()
             || self.bodies.len() != other.bodies.len()
             || self.tool.name != other.tool.name
@@ -638,6 +784,14 @@ impl Chain {
             .zip(isometry_numbers(&other.tool.pose).iter())
             .for_each(|(x, y)| upd(*x, *y));
         Some(worst)
+    }
+}
+
+impl Chain {
+    /// The parents, `None` when `parents` has the wrong length.
+    fn parent_list_checked(&self) -> Option<Vec<Option<usize>>> {
+        (self.parents.is_empty() || self.parents.len() == self.joints.len())
+            .then(|| self.parent_list())
     }
 }
 

@@ -37,7 +37,7 @@ pub mod app;
 
 // The algorithms at their historical paths (`cga_robotics::crba::crba`, …).
 pub use dynamics::{aba, coriolis, crba, forward_dynamics, gravity, rnea};
-pub use kinematics::{forward_kinematics, jacobian};
+pub use kinematics::{center_of_mass, forward_kinematics, frames, jacobian};
 
 #[cfg(feature = "scenario")]
 pub use app::scenario;

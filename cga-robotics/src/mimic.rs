@@ -335,6 +335,7 @@ pub(crate) fn rnea_from_kinematics<'d>(
     data: &'d mut Data,
     qd: &[f64],
     qdd: &[f64],
+    f_ext: Option<&[nalgebra::Vector6<f64>]>,
 ) -> &'d DVector<f64> {
     let n = mm.map.n_coordinates();
     check_len("qd", qd, n);
@@ -342,7 +343,11 @@ pub(crate) fn rnea_from_kinematics<'d>(
     split(data, |outer, md| {
         mm.map.expand_rates(qd, &mut md.qd);
         mm.map.expand_rates(qdd, &mut md.qdd);
-        let tau = crate::rnea::rnea_from_kinematics(&mm.joint_model, &mut md.data, &md.qd, &md.qdd);
+        let (jm, jd) = (&mm.joint_model, &mut md.data);
+        let tau = match f_ext {
+            None => crate::rnea::rnea_from_kinematics(jm, jd, &md.qd, &md.qdd),
+            Some(f) => crate::rnea::rnea_with_external_from_kinematics(jm, jd, &md.qd, &md.qdd, f),
+        };
         mm.map
             .reduce_vector(tau.as_slice(), outer.tau.as_mut_slice());
         copy_velocities(outer, &md.data);
@@ -429,6 +434,7 @@ pub(crate) fn forward_dynamics_from_kinematics<'d>(
     data: &'d mut Data,
     qd: &[f64],
     tau: &[f64],
+    f_ext: Option<&[nalgebra::Vector6<f64>]>,
 ) -> Result<&'d DVector<f64>, DynamicsError> {
     let n = mm.map.n_coordinates();
     check_len("qd", qd, n);
@@ -437,12 +443,26 @@ pub(crate) fn forward_dynamics_from_kinematics<'d>(
         let m = crate::crba::crba_from_kinematics(&mm.joint_model, &mut md.data);
         mm.map.reduce_square(m, &mut outer.mass_matrix);
         mm.map.expand_rates(qd, &mut md.qd);
-        crate::rnea::nonlinear_effects_from_kinematics(
-            &mm.joint_model,
-            &mut md.data,
-            &md.qd,
-            &mut md.vector,
-        );
+        match f_ext {
+            None => crate::rnea::nonlinear_effects_from_kinematics(
+                &mm.joint_model,
+                &mut md.data,
+                &md.qd,
+                &mut md.vector,
+            ),
+            Some(f) => {
+                // h − Jᵀ f_ext: the inverse dynamics at zero acceleration
+                md.qdd.fill(0.0);
+                let h = crate::rnea::rnea_with_external_from_kinematics(
+                    &mm.joint_model,
+                    &mut md.data,
+                    &md.qd,
+                    &md.qdd,
+                    f,
+                );
+                md.vector.copy_from(h);
+            }
+        }
         mm.map
             .reduce_vector(md.vector.as_slice(), outer.rhs.as_mut_slice());
         copy_velocities(outer, &md.data);

@@ -60,7 +60,7 @@
 //! ```
 
 use crate::cga::{up, Line, Motor, Point};
-use crate::chain::{Chain, ChainError, JointKind};
+use crate::chain::{Chain, ChainError, FrameKind, JointKind};
 pub(crate) use crate::dynamics::spatial::{SpatialInertia, Sym3, Wrench};
 use crate::kinematics::bodies::{AxisLanes, BodyLanes, MotorLanes, IDENTITY_LANES};
 use crate::mimic::{MimicData, MimicMap, MimicModel};
@@ -137,6 +137,7 @@ fn check_magnitudes(chain: &Chain) -> Result<(), ModelError> {
 pub struct Model {
     name: String,
     joint_names: Vec<String>,
+    body_names: Vec<String>,
     kinds: Vec<JointKind>,
     axes: Vec<Line>,
     joint_origins: Vec<Point>,
@@ -149,6 +150,15 @@ pub struct Model {
     pub(crate) inertias_sym: Vec<Sym3>,
     /// The per-body constants four bodies side by side (the per-body pass).
     pub(crate) body_lanes: Vec<BodyLanes>,
+    /// The body each joint is mounted on (`None`: the base), an earlier index.
+    parents: Vec<Option<usize>>,
+    /// Whether `parents[i] = i − 1` for every joint (the serial fast paths apply).
+    serial: bool,
+    /// The named frames: each fixed to a body (or the base) at its pose at `q = 0`.
+    frames: Vec<ModelFrame>,
+    tool_body: usize,
+    /// Per joint: whether it moves the tool (is a support of the tool body).
+    pub(crate) tool_mask: Vec<bool>,
     tool_name: String,
     tool_frame: Motor,
     tool_point: Point,
@@ -196,9 +206,29 @@ impl Model {
             })
             .collect();
         let tool_point = chain.tool.point();
+        let parents = chain.parent_list();
+        let serial = parents
+            .iter()
+            .enumerate()
+            .all(|(i, p)| *p == i.checked_sub(1));
         let mut model = Model {
+            serial,
+            parents,
+            frames: chain
+                .frames
+                .iter()
+                .map(|f| ModelFrame {
+                    name: f.name.clone(),
+                    kind: f.kind,
+                    body: f.body,
+                    pose: Motor::from_isometry(&f.pose),
+                })
+                .collect(),
+            tool_body: chain.tool_body(),
+            tool_mask: Vec::new(),
             name: chain.name.clone(),
             joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
+            body_names: chain.bodies.iter().map(|b| b.name.clone()).collect(),
             kinds: chain.joints.iter().map(|j| j.kind).collect(),
             axes,
             joint_origins: chain
@@ -228,6 +258,11 @@ impl Model {
             mimic: None,
             body_lanes: Vec::new(),
         };
+        model.tool_mask = vec![false; model.axes.len()];
+        let supports: Vec<usize> = model.supports(model.tool_body).collect();
+        for j in supports {
+            model.tool_mask[j] = true;
+        }
         model.body_lanes =
             BodyLanes::groups(&model.axes, &model.coms, &model.masses, &model.inertias_sym);
         model
@@ -251,6 +286,16 @@ impl Model {
         gravity: Vector3<f64>,
     ) -> Result<Model, ModelError> {
         Model::from_chain(&Chain::from_urdf_file(path, tool_link)?, gravity)
+    }
+
+    /// The model of a URDF file's whole tree ([`Chain::from_urdf_tree_file`], no locked
+    /// joint; the tool frame on the last body), with gravity `gravity` (m/s², world frame).
+    pub fn from_urdf_tree_file(
+        path: impl AsRef<Path>,
+        gravity: Vector3<f64>,
+    ) -> Result<Model, ModelError> {
+        let chain = Chain::from_urdf_tree_file(path, None, &crate::urdf::UrdfOptions::default())?;
+        Model::from_chain(&chain, gravity)
     }
 
     /// The number of coordinates (degrees of freedom): the independent joints, every chain
@@ -346,6 +391,63 @@ impl Model {
         &self.inertias
     }
 
+    /// The body each joint is mounted on (`None`: the fixed base); always an earlier index
+    /// (Featherstone's λ(i), Pinocchio's `parents`).
+    pub fn parents(&self) -> &[Option<usize>] {
+        &self.parents
+    }
+
+    /// The parent of body `i` (`None`: the base).
+    #[inline]
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        self.parents[i]
+    }
+
+    /// Whether the model is a serial chain (each joint mounted on the one before it).
+    #[inline]
+    pub fn is_serial(&self) -> bool {
+        self.serial
+    }
+
+    /// The joints that move body `i`, from `i` up to the root (`i` first): its supports.
+    pub fn supports(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        std::iter::successors(Some(i), move |&j| self.parents[j])
+    }
+
+    /// The named frames (every URDF link and joint of an imported model).
+    pub fn frames(&self) -> &[ModelFrame] {
+        &self.frames
+    }
+
+    /// The index of the frame called `name` (a link frame before a joint frame of that name).
+    pub fn frame_id(&self, name: &str) -> Option<usize> {
+        let mut found = None;
+        for (i, f) in self.frames.iter().enumerate() {
+            if f.name == name {
+                if f.kind == FrameKind::Link {
+                    return Some(i);
+                }
+                found.get_or_insert(i);
+            }
+        }
+        found
+    }
+
+    /// The index of the body called `name` (its URDF link), if any.
+    pub fn body_id(&self, name: &str) -> Option<usize> {
+        self.body_names.iter().position(|b| b == name)
+    }
+
+    /// The body names (the URDF links that joints move, fixed links merged in).
+    pub fn body_names(&self) -> &[String] {
+        &self.body_names
+    }
+
+    /// The body the tool frame is fixed to.
+    pub fn tool_body(&self) -> usize {
+        self.tool_body
+    }
+
     /// The tool frame's name.
     pub fn tool_name(&self) -> &str {
         &self.tool_name
@@ -383,6 +485,19 @@ impl Model {
     pub fn data(&self) -> Data {
         Data::new(self)
     }
+}
+
+/// A named frame of a [`Model`]: fixed to a body (or the base) at `pose` (world, `q = 0`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelFrame {
+    /// The frame's name (a URDF link or joint).
+    pub name: String,
+    /// Link or joint frame.
+    pub kind: FrameKind,
+    /// The body it moves with; `None`: the fixed base.
+    pub body: Option<usize>,
+    /// Its pose at `q = 0` (world) as a motor.
+    pub pose: Motor,
 }
 
 /// The reusable workspace of the algorithms: every buffer sized once for one [`Model`].
@@ -455,6 +570,16 @@ pub struct Data {
     pub(crate) inertias: Vec<SpatialInertia>,
     pub(crate) inertia_generation: u64,
     pub(crate) wrenches: Vec<Wrench>,
+    /// The body accelerations (screw bivectors, world) of the last RNEA pass.
+    pub(crate) accelerations: Vec<Line>,
+    /// The composite inertias of the subtrees (CRBA, Coriolis).
+    pub(crate) composites: Vec<SpatialInertia>,
+    /// The subtree sums of the Coriolis blocks.
+    pub(crate) coriolis_blocks: Vec<Matrix6<f64>>,
+    /// The subtree sums of `m X_cm` (the generalised gravity).
+    pub(crate) com_moments: Vec<Point>,
+    /// The external wrenches per body in world axes about the origin (RNEA, ABA).
+    pub(crate) external: Vec<Wrench>,
     pub(crate) mass_matrix: DMatrix<f64>,
     pub(crate) tau: DVector<f64>,
     pub(crate) gravity_torques: DVector<f64>,
@@ -474,6 +599,7 @@ pub struct Data {
     pub(crate) aba_bias_tau: Vec<f64>,
     pub(crate) aba_bias: Vec<Vector6<f64>>,
     pub(crate) aba_c: Vec<Vector6<f64>>,
+    pub(crate) aba_a: Vec<Vector6<f64>>,
 }
 
 impl Data {
@@ -514,6 +640,11 @@ impl Data {
             inertias: vec![SpatialInertia::default(); n],
             inertia_generation: u64::MAX,
             wrenches: vec![Wrench::default(); n],
+            accelerations: vec![zero_line; n],
+            composites: vec![SpatialInertia::default(); n],
+            coriolis_blocks: vec![Matrix6::zeros(); n],
+            com_moments: vec![Point::zero(); n],
+            external: vec![Wrench::default(); n],
             mass_matrix: DMatrix::zeros(n, n),
             tau: DVector::zeros(n),
             gravity_torques: DVector::zeros(n),
@@ -530,6 +661,7 @@ impl Data {
             aba_bias_tau: vec![0.0; n],
             aba_bias: vec![Vector6::zeros(); n],
             aba_c: vec![Vector6::zeros(); n],
+            aba_a: vec![Vector6::zeros(); n],
         }
     }
 
@@ -705,6 +837,24 @@ impl Data {
     /// triangle unspecified).
     pub fn mass_matrix_cholesky(&self) -> &DMatrix<f64> {
         &self.cholesky
+    }
+}
+
+/// The value of body `j`'s parent in a pass from the root: `root` for a body on the base,
+/// `last` (the value just computed, kept in registers) when the parent is the body before,
+/// `all[parent]` otherwise.
+#[inline(always)]
+pub(crate) fn from_parent<T: Copy>(
+    parent: Option<usize>,
+    j: usize,
+    last: T,
+    all: &[T],
+    root: T,
+) -> T {
+    match parent {
+        None => root,
+        Some(k) if k + 1 == j => last,
+        Some(k) => all[k],
     }
 }
 

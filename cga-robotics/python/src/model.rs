@@ -4,19 +4,23 @@ use crate::arrays::{
     check_batch, check_finite, leading_batch, new_output, output_slice, shape_str, Batch, Input,
 };
 use crate::errors::{model_error, urdf_error, ItemError, ModelError};
+use cga_robotics::aba::{aba, aba_with_external};
+use cga_robotics::center_of_mass::{center_of_mass, com_jacobian};
 use cga_robotics::cga::Motor;
 use cga_robotics::chain::Chain;
 use cga_robotics::coriolis::coriolis_matrix;
 use cga_robotics::crba::crba;
 use cga_robotics::forward_dynamics::forward_dynamics;
-use cga_robotics::forward_kinematics::joint_motor;
+use cga_robotics::forward_kinematics::placements;
+use cga_robotics::frames::{frame_jacobian, frame_placement, ReferenceFrame};
 use cga_robotics::gravity::generalized_gravity;
 use cga_robotics::ik::{IkConfig, IkSolver, IkTarget};
 use cga_robotics::jacobian::compute_jacobians;
 use cga_robotics::model::{Data, Model};
 use cga_robotics::rnea::rnea;
+use cga_robotics::rnea::{nonlinear_effects_from_kinematics, rnea_with_external};
 use cga_robotics::urdf::{UrdfError, UrdfOptions};
-use nalgebra::{DMatrix, Unit, Vector3};
+use nalgebra::{DMatrix, DVector, Unit, Vector3, Vector6};
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -30,7 +34,8 @@ const MIN_STATES_PER_TASK: usize = 16;
 
 /// One state's computation: the model, a workspace, up to three inputs of `nq` values each
 /// (unused ones empty) and the output to fill.
-type Kernel = fn(&Model, &mut Data, [&[f64]; 3], &mut [f64]) -> Result<(), ItemError>;
+type Kernel<'k> =
+    &'k (dyn Fn(&Model, &mut Data, [&[f64]; 3], &mut [f64]) -> Result<(), ItemError> + Sync);
 
 /// Writes the column-major `m` into the row-major `out`.
 #[inline]
@@ -43,22 +48,25 @@ fn write_matrix(m: &DMatrix<f64>, out: &mut [f64]) {
     }
 }
 
-/// The tool pose alone: the product of the joint motors `M_1 ⋯ M_n` and the tool frame, as
-/// in [`forward_kinematics`] but without the axes, centres of mass and tool line it also
-/// transports (the workspace is not touched).
+/// The tool pose: the placements (motor products down the tree) and the tool frame.
 fn k_tool_pose(
     model: &Model,
-    _data: &mut Data,
+    data: &mut Data,
     x: [&[f64]; 3],
     out: &mut [f64],
 ) -> Result<(), ItemError> {
-    let (axes, kinds) = (model.axes(), model.joint_kinds());
-    let mut p = Motor::one();
-    for (j, &q) in x[0].iter().enumerate() {
-        let m = joint_motor(kinds[j], axes[j], q);
-        p = if j == 0 { m } else { p * m };
-    }
-    let a = (p * model.tool_frame()).action();
+    placements(model, data, x[0]);
+    let tool = match data.placements().get(model.tool_body()) {
+        Some(p) => *p * model.tool_frame(),
+        None => model.tool_frame(),
+    };
+    write_pose(&tool, out);
+    Ok(())
+}
+
+/// A motor as a row-major 4×4 homogeneous transform.
+fn write_pose(m: &Motor, out: &mut [f64]) {
+    let a = m.action();
     for r in 0..3 {
         for c in 0..3 {
             out[r * 4 + c] = a.rotation[(r, c)];
@@ -66,7 +74,18 @@ fn k_tool_pose(
         out[r * 4 + 3] = a.translation[r];
     }
     out[12..].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-    Ok(())
+}
+
+/// A joint-space matrix (columns per joint) reduced to the coordinates (mimic joints).
+fn write_reduced(model: &Model, m: &DMatrix<f64>, out: &mut [f64]) {
+    match model.mimic() {
+        None => write_matrix(m, out),
+        Some(map) => {
+            let mut r = DMatrix::zeros(m.nrows(), model.nq());
+            map.reduce_columns(m, &mut r);
+            write_matrix(&r, out);
+        }
+    }
 }
 
 fn k_jacobian(
@@ -305,15 +324,58 @@ impl PyModel {
         Ok(out)
     }
 
-    fn kernel_by_name(name: &str) -> PyResult<(Kernel, usize)> {
+    /// The index of the frame `name`, or a `ValueError` naming some frames.
+    fn frame_index(&self, name: &str) -> PyResult<usize> {
+        self.model.frame_id(name).ok_or_else(|| {
+            let some: Vec<&str> = self
+                .model
+                .frames()
+                .iter()
+                .take(8)
+                .map(|f| f.name.as_str())
+                .collect();
+            PyValueError::new_err(format!(
+                "no frame `{name}` in the model (it has {} frames: {}, …)",
+                self.model.frames().len(),
+                some.join(", ")
+            ))
+        })
+    }
+
+    /// `{link: wrench in the link's frame}` as one wrench per body in its joint's frame.
+    fn body_wrenches(&self, f_ext: &HashMap<String, [f64; 6]>) -> PyResult<Vec<Vector6<f64>>> {
+        let model = &self.model;
+        let mut out = vec![Vector6::zeros(); model.njoints()];
+        for (link, w) in f_ext {
+            if !w.iter().all(|x| x.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "f_ext[{link:?}]: the wrench is not finite"
+                )));
+            }
+            let frame = self.frame_index(link)?;
+            let f = &model.frames()[frame];
+            let Some(body) = f.body else {
+                continue; // a wrench on the fixed base moves nothing
+            };
+            // the link frame relative to the body's joint frame (constant)
+            let rel = (model.joint_frames()[body].reverse() * f.pose).action();
+            let force = rel.rotation * Vector3::new(w[0], w[1], w[2]);
+            let torque =
+                rel.rotation * Vector3::new(w[3], w[4], w[5]) + rel.translation.cross(&force);
+            out[body] += Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z);
+        }
+        Ok(out)
+    }
+
+    fn kernel_by_name(name: &str) -> PyResult<(Kernel<'static>, usize)> {
         Ok(match name {
-            "tool_pose" => (k_tool_pose, 1),
-            "jacobian" => (k_jacobian, 1),
-            "mass_matrix" => (k_mass_matrix, 1),
-            "coriolis_matrix" => (k_coriolis, 2),
-            "gravity" => (k_gravity, 1),
-            "rnea" => (k_rnea, 3),
-            "forward_dynamics" => (k_forward_dynamics, 3),
+            "tool_pose" => (&k_tool_pose, 1),
+            "jacobian" => (&k_jacobian, 1),
+            "mass_matrix" => (&k_mass_matrix, 1),
+            "coriolis_matrix" => (&k_coriolis, 2),
+            "gravity" => (&k_gravity, 1),
+            "rnea" => (&k_rnea, 3),
+            "forward_dynamics" => (&k_forward_dynamics, 3),
             other => return Err(PyValueError::new_err(format!("unknown method `{other}`"))),
         })
     }
@@ -331,7 +393,11 @@ fn ik_target(pose: &[f64]) -> Result<IkTarget, ItemError> {
 
 #[pymethods]
 impl PyModel {
-    /// The chain of a URDF file from its root link (or ``root``) to the link ``tool``.
+    /// The model of a URDF file: without ``tool``, the whole tree (every movable joint a
+    /// coordinate, depth-first from the root; fixed links merged into the body they hang
+    /// from, every link and joint a named frame); with ``tool``, the chain from its root
+    /// link (or ``root``) to the link ``tool``, for the serial methods (``tool_pose``,
+    /// ``jacobian``, ``inverse_kinematics``).
     ///
     /// ``gravity``: m/s², world frame. ``lock``: joint name → position (rad or m) at which the
     /// joint is held fixed (a gripper finger, or a joint of the chain to remove). With
@@ -339,11 +405,11 @@ impl PyModel {
     /// Raises ``UrdfError`` (unreadable or invalid file, unknown link or joint, a movable
     /// branch that is not locked) or ``ModelError``.
     #[staticmethod]
-    #[pyo3(signature = (path, tool, gravity = None, lock = None, lock_others = false, root = None))]
+    #[pyo3(signature = (path, tool = None, gravity = None, lock = None, lock_others = false, root = None))]
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
-        tool: &str,
+        tool: Option<&str>,
         gravity: Option<&Bound<'_, PyAny>>,
         lock: Option<HashMap<String, f64>>,
         lock_others: bool,
@@ -358,9 +424,12 @@ impl PyModel {
             options = options.lock(joint, q);
         }
         options.root_link = root;
-        let tool = tool.to_owned();
+        let tool = tool.map(str::to_owned);
         let chain = py
-            .detach(|| import_chain(&path, &tool, options, lock_others))
+            .detach(|| match &tool {
+                Some(tool) => import_chain(&path, tool, options, lock_others),
+                None => Chain::from_urdf_tree_file(&path, None, &options),
+            })
             .map_err(urdf_error)?;
         let model = Model::from_chain(&chain, gravity).map_err(model_error)?;
         Ok(PyModel::new(model))
@@ -425,7 +494,7 @@ impl PyModel {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        self.evaluate(py, &[(q, "q")], &[4, 4], k_tool_pose)
+        self.evaluate(py, &[(q, "q")], &[4, 4], &k_tool_pose)
     }
 
     /// The geometric Jacobian of the tool frame, (6, nq) or (N, 6, nq): rows 0-2 the tool
@@ -437,7 +506,7 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.nq();
-        self.evaluate(py, &[(q, "q")], &[6, n], k_jacobian)
+        self.evaluate(py, &[(q, "q")], &[6, n], &k_jacobian)
     }
 
     /// The joint-space mass matrix M(q), (nq, nq) or (N, nq, nq), symmetric.
@@ -447,7 +516,7 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.nq();
-        self.evaluate(py, &[(q, "q")], &[n, n], k_mass_matrix)
+        self.evaluate(py, &[(q, "q")], &[n, n], &k_mass_matrix)
     }
 
     /// The Coriolis matrix C(q, qd), (nq, nq) or (N, nq, nq): the Christoffel-symbol form, for
@@ -459,7 +528,7 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.nq();
-        self.evaluate(py, &[(q, "q"), (qd, "qd")], &[n, n], k_coriolis)
+        self.evaluate(py, &[(q, "q"), (qd, "qd")], &[n, n], &k_coriolis)
     }
 
     /// The generalised gravity g(q): the joint torques (forces) that hold the arm at q, (nq,)
@@ -470,20 +539,165 @@ impl PyModel {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.nq();
-        self.evaluate(py, &[(q, "q")], &[n], k_gravity)
+        self.evaluate(py, &[(q, "q")], &[n], &k_gravity)
     }
 
     /// Inverse dynamics tau = M(q) qdd + C(q, qd) qd + g(q) (recursive Newton-Euler), (nq,)
     /// or (N, nq).
+    ///
+    /// ``f_ext``: ``{"link": [fx, fy, fz, tx, ty, tz]}``, the wrench the environment applies
+    /// to each named link, in that link's frame (the torque about its origin; Pinocchio's
+    /// sign): ``tau = M qdd + h - sum J_i^T f_i``.
+    #[pyo3(signature = (q, qd, qdd, f_ext = None))]
     fn rnea<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
+        f_ext: Option<HashMap<String, [f64; 6]>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.nq();
-        self.evaluate(py, &[(q, "q"), (qd, "qd"), (qdd, "qdd")], &[n], k_rnea)
+        let args = [(q, "q"), (qd, "qd"), (qdd, "qdd")];
+        let Some(f_ext) = f_ext else {
+            return self.evaluate(py, &args, &[n], &k_rnea);
+        };
+        let f = self.body_wrenches(&f_ext)?;
+        let kernel = move |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            out.copy_from_slice(rnea_with_external(m, d, x[0], x[1], x[2], &f).as_slice());
+            Ok(())
+        };
+        self.evaluate(py, &args, &[n], &kernel)
+    }
+
+    /// Forward dynamics by the articulated-body algorithm, (nv,) or (N, nv); ``f_ext`` as for
+    /// ``rnea``. Raises ``DynamicsError`` if the mass matrix is singular.
+    #[pyo3(signature = (q, v, tau, f_ext = None))]
+    fn aba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        f_ext: Option<HashMap<String, [f64; 6]>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.model.nq();
+        let args = [(q, "q"), (v, "v"), (tau, "tau")];
+        let f = match f_ext {
+            Some(f) => Some(self.body_wrenches(&f)?),
+            None => None,
+        };
+        let kernel = move |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            let qdd = match &f {
+                None => aba(m, d, x[0], x[1], x[2]),
+                Some(f) => aba_with_external(m, d, x[0], x[1], x[2], f),
+            }
+            .map_err(ItemError::Dynamics)?;
+            out.copy_from_slice(qdd.as_slice());
+            Ok(())
+        };
+        self.evaluate(py, &args, &[n], &kernel)
+    }
+
+    /// The nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, (nv,) or (N, nv).
+    fn nonlinear_effects<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.model.nq();
+        let kernel = |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            placements(m, d, x[0]);
+            let mut h = DVector::zeros(m.nq());
+            nonlinear_effects_from_kinematics(m, d, x[1], &mut h);
+            out.copy_from_slice(h.as_slice());
+            Ok(())
+        };
+        self.evaluate(py, &[(q, "q"), (v, "v")], &[n], &kernel)
+    }
+
+    /// The pose of the frame ``name`` (a URDF link or joint) in the world, (4, 4) or
+    /// (N, 4, 4).
+    fn frame_pose<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        name: &str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let frame = self.frame_index(name)?;
+        let kernel = move |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            placements(m, d, x[0]);
+            write_pose(&frame_placement(m, d, frame), out);
+            Ok(())
+        };
+        self.evaluate(py, &[(q, "q")], &[4, 4], &kernel)
+    }
+
+    /// The Jacobian of the frame ``name``, (6, nv) or (N, 6, nv), rows [linear; angular], in
+    /// ``reference``: ``"world"``, ``"local"`` or ``"local_world_aligned"`` (Pinocchio's).
+    #[pyo3(signature = (q, name, reference = "local_world_aligned"))]
+    fn frame_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        name: &str,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let frame = self.frame_index(name)?;
+        let reference: ReferenceFrame = reference.parse().map_err(PyValueError::new_err)?;
+        let n = self.model.nq();
+        let kernel = move |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            placements(m, d, x[0]);
+            let mut j = DMatrix::zeros(6, m.njoints());
+            frame_jacobian(m, d, frame, reference, &mut j);
+            write_reduced(m, &j, out);
+            Ok(())
+        };
+        self.evaluate(py, &[(q, "q")], &[6, n], &kernel)
+    }
+
+    /// The centre of mass of the moving bodies (m, world), (3,) or (N, 3).
+    fn center_of_mass<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let kernel = |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            placements(m, d, x[0]);
+            out.copy_from_slice(center_of_mass(m, d).as_slice());
+            Ok(())
+        };
+        self.evaluate(py, &[(q, "q")], &[3], &kernel)
+    }
+
+    /// The Jacobian of the centre of mass (world axes), (3, nv) or (N, 3, nv).
+    fn com_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let n = self.model.nq();
+        let kernel = |m: &Model, d: &mut Data, x: [&[f64]; 3], out: &mut [f64]| {
+            placements(m, d, x[0]);
+            let mut j = DMatrix::zeros(3, m.njoints());
+            com_jacobian(m, d, &mut j);
+            write_reduced(m, &j, out);
+            Ok(())
+        };
+        self.evaluate(py, &[(q, "q")], &[3, n], &kernel)
+    }
+
+    /// The size of the velocity vector (= ``nq`` on a fixed base).
+    #[getter]
+    fn nv(&self) -> usize {
+        self.model.nq()
+    }
+
+    /// The names of the frames, in order: every URDF link and joint.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.model.frames().iter().map(|f| f.name.clone()).collect()
     }
 
     /// Forward dynamics qdd = M(q)^-1 (tau - C(q, qd) qd - g(q)), (nq,) or (N, nq). Raises
@@ -500,7 +714,7 @@ impl PyModel {
             py,
             &[(q, "q"), (qd, "qd"), (tau, "tau")],
             &[n],
-            k_forward_dynamics,
+            &k_forward_dynamics,
         )
     }
 

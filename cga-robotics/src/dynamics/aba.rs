@@ -24,8 +24,9 @@
 use crate::cga::Line;
 use crate::forward_dynamics::DynamicsError;
 use crate::forward_kinematics::placements;
-use crate::model::{check_len, Data, Model};
+use crate::model::{check_len, from_parent, Data, Model};
 use crate::rnea::cross_force;
+use crate::rnea::set_external_wrenches;
 use ga::Commutator;
 use nalgebra::{DVector, Vector6};
 
@@ -42,6 +43,7 @@ pub(crate) fn aba_pass(
     data: &mut Data,
     qd: &[f64],
     tau: &[f64],
+    external: bool,
 ) -> Result<(), DynamicsError> {
     data.ensure_inertias(model);
     let n = model.nq();
@@ -56,17 +58,26 @@ pub(crate) fn aba_pass(
     let bias_tau = &mut data.aba_bias_tau[..n];
     let qdd = &mut data.qdd.as_mut_slice()[..n];
     // forward: twists, bias accelerations and wrenches, the bodies' own inertias
+    let parents = &model.parents()[..n];
+    let velocities = &mut data.velocities[..n];
+    let external = external.then_some(&data.external[..n]);
     let mut v = Line::zero();
     for i in 0..n {
         let s = axes[i];
-        if i > 0 {
-            cs[i] = twist6(&s.commutator(v)) * qd[i];
+        let parent = parents[i];
+        let vp = from_parent(parent, i, v, velocities, Line::zero());
+        if parent.is_some() {
+            cs[i] = twist6(&s.commutator(vp)) * qd[i];
         } else {
             cs[i] = Vector6::zeros();
         }
-        v = v + s * qd[i];
+        v = vp + s * qd[i];
+        velocities[i] = v;
         let inertia = &inertias[i];
-        let p = cross_force(&v, &inertia.apply(&v));
+        let mut p = cross_force(&v, &inertia.apply(&v));
+        if let Some(f) = external {
+            p = p.sub(f[i]);
+        }
         bias[i] = Vector6::new(
             p.moment.x, p.moment.y, p.moment.z, p.force.x, p.force.y, p.force.z,
         );
@@ -88,21 +99,24 @@ pub(crate) fn aba_pass(
         us[i] = u;
         dinvs[i] = dinv;
         bias_tau[i] = ui;
-        if i > 0 {
+        if let Some(p) = parents[i] {
             let ia_a = ia - (u * dinv) * u.transpose();
             let pa = bias[i] + ia_a * cs[i] + u * (ui * dinv);
-            art[i - 1] += ia_a;
-            bias[i - 1] += pa;
+            art[p] += ia_a;
+            bias[p] += pa;
         }
     }
     // forward: accelerations
     let g = model.gravity();
-    let mut a = Vector6::new(0.0, 0.0, 0.0, -g.x, -g.y, -g.z);
+    let a0 = Vector6::new(0.0, 0.0, 0.0, -g.x, -g.y, -g.z);
+    let accelerations = &mut data.aba_a[..n];
+    let mut a = a0;
     for i in 0..n {
-        let a1 = a + cs[i];
+        let a1 = from_parent(parents[i], i, a, accelerations, a0) + cs[i];
         let x = (bias_tau[i] - us[i].dot(&a1)) * dinvs[i];
         qdd[i] = x;
         a = a1 + twist6(&axes[i]) * x;
+        accelerations[i] = a;
     }
     Ok(())
 }
@@ -122,12 +136,12 @@ pub fn aba_from_kinematics<'d>(
 ) -> Result<&'d DVector<f64>, DynamicsError> {
     // mimic joints: run on the joint-space model, reduce the results (crate::mimic)
     if let Some(mm) = model.mimic_model() {
-        return crate::mimic::forward_dynamics_from_kinematics(mm, data, qd, tau);
+        return crate::mimic::forward_dynamics_from_kinematics(mm, data, qd, tau, None);
     }
     let n = model.nq();
     check_len("qd", qd, n);
     check_len("tau", tau, n);
-    aba_pass(model, data, qd, tau)?;
+    aba_pass(model, data, qd, tau, false)?;
     Ok(&data.qdd)
 }
 
@@ -146,4 +160,61 @@ pub fn aba<'d>(
 ) -> Result<&'d DVector<f64>, DynamicsError> {
     placements(model, data, q);
     aba_from_kinematics(model, data, qd, tau)
+}
+
+/// [`aba_from_kinematics`] with external wrenches `f_ext` (one per body, as
+/// [`rnea_with_external`](crate::rnea::rnea_with_external) takes them): `q̈` of
+/// `M q̈ + C q̇ + g = τ + Σ_i J_iᵀ f_ext,i`.
+///
+/// # Errors
+///
+/// As [`aba_from_kinematics`].
+///
+/// # Panics
+///
+/// If `qd` or `tau` does not have [`Model::nq`] entries or `f_ext` not [`Model::njoints`].
+pub fn aba_with_external_from_kinematics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    qd: &[f64],
+    tau: &[f64],
+    f_ext: &[Vector6<f64>],
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    if let Some(mm) = model.mimic_model() {
+        return crate::mimic::forward_dynamics_from_kinematics(mm, data, qd, tau, Some(f_ext));
+    }
+    let n = model.nq();
+    check_len("qd", qd, n);
+    check_len("tau", tau, n);
+    assert_eq!(
+        f_ext.len(),
+        model.njoints(),
+        "f_ext has {} wrenches but the model has {} bodies",
+        f_ext.len(),
+        model.njoints()
+    );
+    set_external_wrenches(model, data, f_ext);
+    aba_pass(model, data, qd, tau, true)?;
+    Ok(&data.qdd)
+}
+
+/// The placements then [`aba_with_external_from_kinematics`].
+///
+/// # Errors
+///
+/// As [`aba_from_kinematics`].
+///
+/// # Panics
+///
+/// As [`aba_with_external_from_kinematics`], and if `q.len() != model.nq()`.
+pub fn aba_with_external<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    f_ext: &[Vector6<f64>],
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    placements(model, data, q);
+    aba_with_external_from_kinematics(model, data, qd, tau, f_ext)
 }

@@ -73,14 +73,20 @@ pub fn coriolis_matrix_from_kinematics<'d>(
     forward_velocities(model, data, qd);
     data.ensure_inertias(model);
     let n = model.nq();
-    let mut comp = SpatialInertia::default();
-    let mut bc = Matrix6::zeros();
+    for m in 0..n {
+        data.composites[m] = data.inertias[m];
+        data.coriolis_blocks[m] = coriolis_block(&data.inertias[m], &data.velocities[m]);
+    }
     for m in (0..n).rev() {
-        comp = comp.add(&data.inertias[m]);
-        bc += coriolis_block(&data.inertias[m], &data.velocities[m]);
+        // the subtree sums at m (its children, with larger indices, were added already)
+        let (comp, bc) = (data.composites[m], data.coriolis_blocks[m]);
+        if let Some(p) = model.parent(m) {
+            data.composites[p] = data.composites[p].add(&comp);
+            data.coriolis_blocks[p] += bc;
+        }
         let s_m = twist6(&data.axes[m]);
-        // column m: C_jm for j ≤ m, and row m: C_mk for k < m
-        for k in 0..=m {
+        // column m: C_jm for the supports j of m, and row m: C_mk for its supports k < m
+        for k in model.supports(m) {
             let f = comp.apply(&data.axes_dot[k]);
             let w = Vector6::new(
                 f.moment.x, f.moment.y, f.moment.z, f.force.x, f.force.y, f.force.z,
@@ -89,7 +95,7 @@ pub fn coriolis_matrix_from_kinematics<'d>(
             data.scratch[(k, m)] = s_m.dot(&w);
             if k == m {
                 data.coriolis[(m, m)] = data.scratch[(m, m)];
-                for j in 0..m {
+                for j in model.supports(m).skip(1) {
                     data.coriolis[(j, m)] = twist6(&data.axes[j]).dot(&w);
                 }
             }
@@ -130,7 +136,7 @@ pub fn coriolis_times_qd_from_kinematics<'d>(
         return crate::mimic::coriolis_times_qd_from_kinematics(mm, data, qd);
     }
     check_len("qd", qd, model.nq());
-    rnea_pass(model, data, Some(qd), None, false);
+    rnea_pass(model, data, Some(qd), None, false, false);
     data.coriolis_qd.copy_from(&data.rhs);
     &data.coriolis_qd
 }

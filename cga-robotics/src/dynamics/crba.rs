@@ -31,13 +31,52 @@ pub fn crba_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DMatri
     }
     data.ensure_inertias(model);
     let n = model.nq();
-    composite_columns(
-        &data.inertias[..n],
-        &data.axes[..n],
-        &data.axis_rows,
-        &mut data.mass_matrix.as_mut_slice()[..n * n],
-    );
+    if model.is_serial() {
+        composite_columns(
+            &data.inertias[..n],
+            &data.axes[..n],
+            &data.axis_rows,
+            &mut data.mass_matrix.as_mut_slice()[..n * n],
+        );
+    } else {
+        tree_composite_columns(
+            model.parents(),
+            &data.inertias[..n],
+            &data.axes[..n],
+            &mut data.composites[..n],
+            &mut data.mass_matrix.as_mut_slice()[..n * n],
+        );
+    }
     &data.mass_matrix
+}
+
+/// [`composite_columns`] on a tree: the composite inertia `𝕀^c_i` of the subtree at body `i`
+/// (its children's added into it from the leaves back), and `M_ji = S'_j · 𝕀^c_i S'_i` for
+/// the supports `j` of `i` only; the other entries (bodies on other branches) stay zero, as
+/// [`Data::new`] left them.
+fn tree_composite_columns(
+    parents: &[Option<usize>],
+    inertias: &[SpatialInertia],
+    axes: &[Line],
+    composites: &mut [SpatialInertia],
+    mass: &mut [f64],
+) {
+    let n = axes.len();
+    composites.copy_from_slice(&inertias[..n]);
+    for i in (0..n).rev() {
+        let comp = composites[i];
+        let f = comp.apply(&axes[i]);
+        let mut j = Some(i);
+        while let Some(k) = j {
+            let m = f.pair(&axes[k]);
+            mass[i * n + k] = m;
+            mass[k * n + i] = m;
+            j = parents[k];
+        }
+        if let Some(p) = parents[i] {
+            composites[p] = composites[p].add(&comp);
+        }
+    }
 }
 
 /// The composite inertias `𝕀^c_i` from the tool backwards, each column `M_ji = S'_j · 𝕀^c_i S'_i`
@@ -112,10 +151,10 @@ pub fn mass_matrix_paper_form(model: &Model, data: &Data, out: &mut DMatrix<f64>
         let m = model.masses()[i];
         let r = data.placements[i].rotation_matrix();
         let iw = r * model.inertias()[i] * r.transpose();
-        for j in 0..=i {
+        for j in model.supports(i) {
             let vj = Point::from(x | data.axes[j]).euclidean_part();
             let wj = data.axes[j].direction();
-            for k in 0..=i {
+            for k in model.supports(i) {
                 let vk: Vector3<f64> = Point::from(x | data.axes[k]).euclidean_part();
                 let wk = data.axes[k].direction();
                 out[(j, k)] += m * vj.dot(&vk) + wj.dot(&(iw * wk));

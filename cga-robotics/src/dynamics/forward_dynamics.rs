@@ -84,13 +84,13 @@ pub fn forward_dynamics_crba_from_kinematics<'d>(
 ) -> Result<&'d DVector<f64>, DynamicsError> {
     // mimic joints: run on the joint-space model, reduce the results (crate::mimic)
     if let Some(mm) = model.mimic_model() {
-        return crate::mimic::forward_dynamics_from_kinematics(mm, data, qd, tau);
+        return crate::mimic::forward_dynamics_from_kinematics(mm, data, qd, tau, None);
     }
     let n = model.nq();
     check_len("qd", qd, n);
     check_len("tau", tau, n);
     crba_from_kinematics(model, data);
-    rnea_pass(model, data, Some(qd), None, true);
+    rnea_pass(model, data, Some(qd), None, true, false);
     for (i, t) in tau.iter().enumerate() {
         data.qdd[i] = t - data.rhs[i];
     }

@@ -26,9 +26,21 @@ pub fn gravity_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d DVe
     let n = model.nq();
     let a = -model.gravity();
     let masses = model.masses();
+    let parents = &model.parents()[..n];
     let mut w = Point::zero();
     for j in (0..n).rev() {
-        w = w + data.coms[j] * masses[j];
+        // Σ m X_cm over the subtree at j: the next body's sum when it hangs from j
+        let own = data.coms[j] * masses[j];
+        w = match parents.get(j + 1) {
+            Some(&Some(k)) if k == j => w + own + data.com_moments[j],
+            _ => own + data.com_moments[j],
+        };
+        data.com_moments[j] = Point::zero();
+        if let Some(p) = parents[j] {
+            if p + 1 != j {
+                data.com_moments[p] = data.com_moments[p] + w;
+            }
+        }
         let v = Point::from(w | data.axes[j]);
         data.gravity_torques[j] = v.e1 * a.x + v.e2 * a.y + v.e3 * a.z;
     }

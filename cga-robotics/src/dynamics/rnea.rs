@@ -15,10 +15,11 @@
 //! misses the rotational part (see [`crate::coriolis`]).
 
 use crate::cga::Line;
+use crate::forward_kinematics::motor_action;
 use crate::forward_kinematics::placements;
-use crate::model::{check_len, Data, Model, Wrench};
+use crate::model::{check_len, from_parent, Data, Model, Wrench};
 use ga::Commutator;
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Vector3, Vector6};
 
 /// `v ×* f` for a twist `v` (screw bivector) and a wrench `f`:
 /// `(ω × n + v_O × f, ω × f)`.
@@ -32,52 +33,72 @@ pub(crate) fn cross_force(v: &Line, f: &Wrench) -> Wrench {
     }
 }
 
-/// The Newton–Euler passes with optional rates, accelerations and gravity, into
+/// The Newton–Euler passes with optional rates, accelerations, gravity and external
+/// wrenches (`data.external`, world axes about the origin, when `external`), into
 /// `data.rhs` (a scratch vector). Also leaves the body twists and axis rates in `data` when
-/// `qd` is given.
+/// `qd` is given, and the body accelerations.
 pub(crate) fn rnea_pass(
     model: &Model,
     data: &mut Data,
     qd: Option<&[f64]>,
     qdd: Option<&[f64]>,
     with_gravity: bool,
+    external: bool,
 ) {
     data.ensure_inertias(model);
     let n = model.nq();
+    let parents = &model.parents()[..n];
     let g: Vector3<f64> = if with_gravity {
         model.gravity()
     } else {
         Vector3::zeros()
     };
-    let mut v = Line::zero();
-    let mut a = Line::new(0.0, 0.0, 0.0, -g.x, -g.y, -g.z);
+    let a0 = Line::new(0.0, 0.0, 0.0, -g.x, -g.y, -g.z);
+    let (mut v, mut a) = (Line::zero(), a0);
     for i in 0..n {
         let s = data.axes[i];
+        let parent = parents[i];
+        a = from_parent(parent, i, a, &data.accelerations, a0);
         if let Some(qd) = qd {
-            let sd = if i == 0 {
+            let vp = from_parent(parent, i, v, &data.velocities, Line::zero());
+            let sd = if parent.is_none() {
                 Line::zero()
             } else {
-                s.commutator(v)
+                s.commutator(vp)
             };
             data.axes_dot[i] = sd;
-            v = v + s * qd[i];
+            v = vp + s * qd[i];
             data.velocities[i] = v;
             a = a + sd * qd[i];
         }
         if let Some(qdd) = qdd {
             a = a + s * qdd[i];
         }
+        data.accelerations[i] = a;
         let inertia = &data.inertias[i];
         let mut f = inertia.apply(&a);
         if qd.is_some() {
             f = f.add(cross_force(&v, &inertia.apply(&v)));
         }
+        if external {
+            f = f.sub(data.external[i]);
+        }
         data.wrenches[i] = f;
     }
+    // backward: each body's wrench with its subtree's, τ_i = S'_i · F^c_i
     let mut fc = Wrench::default();
     for i in (0..n).rev() {
-        fc = fc.add(data.wrenches[i]);
+        fc = match (i + 1 < n).then(|| parents[i + 1]).flatten() {
+            Some(k) if k == i => fc.add(data.wrenches[i]),
+            _ => data.wrenches[i],
+        };
         data.rhs[i] = fc.pair(&data.axes[i]);
+        data.wrenches[i] = fc;
+        if let Some(p) = parents[i] {
+            if p + 1 != i {
+                data.wrenches[p] = data.wrenches[p].add(fc);
+            }
+        }
     }
 }
 
@@ -96,12 +117,12 @@ pub fn rnea_from_kinematics<'d>(
 ) -> &'d DVector<f64> {
     // mimic joints: run on the joint-space model, reduce the results (crate::mimic)
     if let Some(mm) = model.mimic_model() {
-        return crate::mimic::rnea_from_kinematics(mm, data, qd, qdd);
+        return crate::mimic::rnea_from_kinematics(mm, data, qd, qdd, None);
     }
     let n = model.nq();
     check_len("qd", qd, n);
     check_len("qdd", qdd, n);
-    rnea_pass(model, data, Some(qd), Some(qdd), true);
+    rnea_pass(model, data, Some(qd), Some(qdd), true, false);
     data.tau.copy_from(&data.rhs);
     &data.tau
 }
@@ -141,6 +162,69 @@ pub fn nonlinear_effects_from_kinematics(
     let n = model.nq();
     check_len("qd", qd, n);
     assert_eq!(out.len(), n, "out must have {n} entries");
-    rnea_pass(model, data, Some(qd), None, true);
+    rnea_pass(model, data, Some(qd), None, true, false);
     out.copy_from(&data.rhs);
+}
+
+/// The external wrenches `f_ext` (one per body: the wrench the environment applies to the
+/// body, `[force; torque]` in the frame of its joint, the torque about that frame's origin:
+/// Pinocchio's convention) in world axes about the origin, into `data.external`.
+pub(crate) fn set_external_wrenches(model: &Model, data: &mut Data, f_ext: &[Vector6<f64>]) {
+    for (i, f) in f_ext.iter().enumerate() {
+        let a = motor_action(&(data.placements[i] * model.joint_frames()[i]));
+        let force = a.rotation * Vector3::new(f[0], f[1], f[2]);
+        let moment = a.rotation * Vector3::new(f[3], f[4], f[5]) + a.translation.cross(&force);
+        data.external[i] = Wrench { moment, force };
+    }
+}
+
+/// [`rnea_from_kinematics`] with external wrenches: `τ = M q̈ + C q̇ + g − Σ_i J_iᵀ f_ext,i`,
+/// `f_ext[i]` the wrench the environment applies to body `i` (`[force; torque]` in the frame
+/// of its joint, [`Data::link_frame`]; Pinocchio's `fext`).
+///
+/// # Panics
+///
+/// If `qd` or `qdd` does not have [`Model::nq`] entries or `f_ext` not
+/// [`Model::njoints`].
+pub fn rnea_with_external_from_kinematics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    qd: &[f64],
+    qdd: &[f64],
+    f_ext: &[Vector6<f64>],
+) -> &'d DVector<f64> {
+    if let Some(mm) = model.mimic_model() {
+        return crate::mimic::rnea_from_kinematics(mm, data, qd, qdd, Some(f_ext));
+    }
+    let n = model.nq();
+    check_len("qd", qd, n);
+    check_len("qdd", qdd, n);
+    assert_eq!(
+        f_ext.len(),
+        model.njoints(),
+        "f_ext has {} wrenches but the model has {} bodies",
+        f_ext.len(),
+        model.njoints()
+    );
+    set_external_wrenches(model, data, f_ext);
+    rnea_pass(model, data, Some(qd), Some(qdd), true, true);
+    data.tau.copy_from(&data.rhs);
+    &data.tau
+}
+
+/// The placements then [`rnea_with_external_from_kinematics`].
+///
+/// # Panics
+///
+/// As [`rnea_with_external_from_kinematics`], and if `q.len() != model.nq()`.
+pub fn rnea_with_external<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    f_ext: &[Vector6<f64>],
+) -> &'d DVector<f64> {
+    placements(model, data, q);
+    rnea_with_external_from_kinematics(model, data, qd, qdd, f_ext)
 }

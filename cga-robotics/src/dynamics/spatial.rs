@@ -26,6 +26,14 @@ impl Wrench {
         }
     }
 
+    #[inline]
+    pub(crate) fn sub(self, o: Wrench) -> Wrench {
+        Wrench {
+            moment: self.moment - o.moment,
+            force: self.force - o.force,
+        }
+    }
+
     /// The power pairing `S · F = ω · n + v · f` with a screw bivector.
     #[inline]
     pub(crate) fn pair(&self, s: &Line) -> f64 {

@@ -37,7 +37,7 @@ use super::bodies;
 use super::sincos::{self, LANES};
 use crate::cga::{Line, Motor, MotorAction, Point};
 use crate::chain::JointKind;
-use crate::model::{check_len, Data, Model};
+use crate::model::{check_len, from_parent, Data, Model};
 use ga::Commutator;
 use nalgebra::Vector3;
 
@@ -137,6 +137,7 @@ pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
     let kinds = model.joint_kinds();
     let n = axes.len();
     let (q, kinds, axes) = (&q[..n], &kinds[..n], &axes[..n]);
+    let parents = &model.parents()[..n];
     let (motors, out) = (&mut data.joint_motors[..n], &mut data.placements[..n]);
     let lanes = &mut data.placement_lanes[..];
     let mut p = Motor::one();
@@ -155,7 +156,11 @@ pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
                 JointKind::Prismatic => joint_motor(JointKind::Prismatic, axes[j], q[j]),
             };
             motors[j] = m;
-            p = if j == 0 { m } else { compose_joint(&p, &m) };
+            p = match parents[j] {
+                None => m,
+                Some(k) if k + 1 == j => compose_joint(&p, &m),
+                Some(k) => compose_joint(&out[k], &m),
+            };
             out[j] = p;
             bodies::set_motor(lanes, j, &p);
         }
@@ -244,11 +249,9 @@ impl Data {
         if self.tool_generation == self.fk_generation {
             return;
         }
-        let n = self.nq;
-        let tool = if n == 0 {
-            model.tool_frame()
-        } else {
-            self.placements[n - 1] * model.tool_frame()
+        let tool = match self.placements.get(model.tool_body()) {
+            None => model.tool_frame(),
+            Some(p) => *p * model.tool_frame(),
         };
         let a = motor_action(&tool);
         self.tool_motor = tool;
@@ -355,16 +358,19 @@ pub fn forward_velocities(model: &Model, data: &mut Data, qd: &[f64]) {
     check_len("qd", qd, n);
     data.ensure_axes(model);
     let axes = &data.axes[..n];
+    let parents = &model.parents()[..n];
     let (axes_dot, velocities) = (&mut data.axes_dot[..n], &mut data.velocities[..n]);
     let mut v = Line::zero();
     for j in 0..n {
         let s = axes[j];
-        axes_dot[j] = if j == 0 {
+        let parent = parents[j];
+        let vp = from_parent(parent, j, v, velocities, Line::zero());
+        axes_dot[j] = if parent.is_none() {
             Line::zero()
         } else {
-            s.commutator(v)
+            s.commutator(vp)
         };
-        v = v + s * qd[j];
+        v = vp + s * qd[j];
         velocities[j] = v;
     }
 }

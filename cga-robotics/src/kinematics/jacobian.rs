@@ -51,6 +51,13 @@ pub fn jacobians_from_kinematics<'d>(model: &Model, data: &'d mut Data) -> &'d D
     let x = data.tool_point;
     let lp = data.tool_line;
     for j in 0..n {
+        if !model.tool_mask[j] {
+            data.point_jacobian[j] = Point::zero();
+            data.line_jacobian[j] = Line::zero();
+            data.jacobian.column_mut(j).fill(0.0);
+            data.jacobian_z.column_mut(j).fill(0.0);
+            continue;
+        }
         let s = data.axes[j];
         let pj = Point::from(x | s);
         let lj: Line = lp.commutator(s);
@@ -128,10 +135,17 @@ pub fn jacobian_time_derivatives<'d>(
     let n = model.nq();
     let x = data.tool_point;
     let lp = data.tool_line;
-    let vn = data.velocities[n - 1];
+    let vn = data.velocities[model.tool_body()];
     let xdot = Point::from(x | vn);
     let lpdot: Line = lp.commutator(vn);
     for j in 0..n {
+        if !model.tool_mask[j] {
+            data.point_jacobian_dot[j] = Point::zero();
+            data.line_jacobian_dot[j] = Line::zero();
+            data.jacobian_dot.column_mut(j).fill(0.0);
+            data.jacobian_z_dot.column_mut(j).fill(0.0);
+            continue;
+        }
         let s = data.axes[j];
         let sd = data.axes_dot[j];
         let pjd = Point::from((xdot | s) + (x | sd));

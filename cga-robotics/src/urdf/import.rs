@@ -3,7 +3,9 @@
 
 use super::xml::{JointTag, JointType, Origin, Robot};
 use super::{rpy_to_rotation, UrdfError, UrdfOptions};
-use crate::chain::{Body, Chain, Joint, JointKind, JointLimits, Mimic, ToolFrame};
+use crate::chain::{
+    Body, Chain, Frame, FrameKind, Joint, JointKind, JointLimits, Mimic, ToolFrame,
+};
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::{HashMap, HashSet};
 
@@ -355,7 +357,204 @@ impl<'a> Importer<'a> {
             tool: ToolFrame {
                 name: tool_link.to_owned(),
                 pose: tool_pose,
+                body: None,
             },
+            parents: Vec::new(),
+            frames: Vec::new(),
+            base: if base.is_massless() { None } else { Some(base) },
+        };
+        chain.validate()?;
+        Ok(chain)
+    }
+
+    /// The root link of the whole tree: the option's, or the one link without a parent.
+    fn tree_root(&self) -> Result<&'a str, UrdfError> {
+        let robot = self.robot;
+        if let Some(root) = &self.options.root_link {
+            return match self.link_index.get_key_value(root.as_str()) {
+                Some((&name, _)) => Ok(name),
+                None => Err(UrdfError::MissingRootLink {
+                    link: root.clone(),
+                    known: self.known_links(),
+                    total: robot.links.len(),
+                }),
+            };
+        }
+        let roots: Vec<&str> = robot
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|l| !self.parent_joint.contains_key(l))
+            .collect();
+        match roots.as_slice() {
+            [root] => Ok(root),
+            [] => Err(UrdfError::Cycle {
+                links: robot.links.iter().take(8).map(|l| l.name.clone()).collect(),
+            }),
+            _ => Err(UrdfError::MultipleRoots {
+                links: roots.iter().take(8).map(|s| s.to_string()).collect(),
+                total: roots.len(),
+            }),
+        }
+    }
+
+    /// The whole tree below the root: every unlocked movable joint a body, depth-first in file
+    /// order, fixed and locked joints merged into the body they hang from, every link and
+    /// joint a named frame; the tool (`tool_link`, or the last body's link) one of them.
+    /// Linear in the size of the file.
+    pub(super) fn build_tree(&self, tool_link: Option<&str>) -> Result<Chain, UrdfError> {
+        let robot = self.robot;
+        let root = self.tree_root()?;
+        let movable: HashSet<&str> = robot
+            .joints
+            .iter()
+            .filter(|j| j.kind.is_movable() && !self.options.locked_joints.contains_key(&j.name))
+            .map(|j| j.name.as_str())
+            .collect();
+        let mut joints: Vec<Joint> = Vec::new();
+        let mut parents: Vec<Option<usize>> = Vec::new();
+        let mut body_links: Vec<&str> = Vec::new();
+        let mut parts: Vec<Vec<Part>> = Vec::new();
+        let mut base_parts: Vec<Part> = Vec::new();
+        let mut frames: Vec<Frame> = Vec::new();
+        let mut owner_of: HashMap<&str, (Option<usize>, Isometry3<f64>)> = HashMap::new();
+        // (link, its pose, its owner before it is visited, the joint it hangs from)
+        let mut stack: Vec<(&str, Isometry3<f64>, Option<usize>, Option<usize>)> =
+            vec![(root, Isometry3::identity(), None, None)];
+        while let Some((link, pose, parent_owner, via)) = stack.pop() {
+            if owner_of.contains_key(link) {
+                return Err(UrdfError::Cycle {
+                    links: vec![link.to_owned()],
+                });
+            }
+            let mut owner = parent_owner;
+            if let Some(j) = via {
+                let joint = &robot.joints[j];
+                if movable.contains(joint.name.as_str()) {
+                    let axis = joint_axis(joint)?;
+                    let kind = if joint.kind == JointType::Prismatic {
+                        JointKind::Prismatic
+                    } else {
+                        JointKind::Revolute
+                    };
+                    let k = joints.len();
+                    joints.push(Joint {
+                        name: joint.name.clone(),
+                        kind,
+                        point: Point3::from(pose.translation.vector),
+                        direction: Unit::new_normalize(pose.rotation * axis.into_inner()),
+                        limits: limits_of(joint),
+                        frame: pose,
+                        mimic: self.mimic_of(joint, &movable)?,
+                    });
+                    parents.push(parent_owner);
+                    body_links.push(link);
+                    parts.push(Vec::new());
+                    owner = Some(k);
+                }
+                frames.push(Frame {
+                    name: joint.name.clone(),
+                    kind: FrameKind::Joint,
+                    body: owner,
+                    pose,
+                });
+            }
+            owner_of.insert(link, (owner, pose));
+            frames.push(Frame {
+                name: link.to_owned(),
+                kind: FrameKind::Link,
+                body: owner,
+                pose,
+            });
+            if let Some(part) = self.link_part(link, &pose)? {
+                match owner {
+                    Some(k) => parts[k].push(part),
+                    None => base_parts.push(part),
+                }
+            }
+            let children = self
+                .child_joints
+                .get(link)
+                .map_or(&[][..], |v| v.as_slice());
+            for &j in children.iter().rev() {
+                let joint = &robot.joints[j];
+                check_supported(joint)?;
+                let mut frame = pose * pose_of(&joint.origin);
+                if let Some(&q) = self.options.locked_joints.get(&joint.name) {
+                    if joint.kind.is_movable() {
+                        frame *= joint_motion(joint, q)?;
+                    }
+                }
+                if !isometry_finite(&frame) {
+                    return Err(UrdfError::NonFinite {
+                        item: format!(
+                            "the pose of link `{}` (the origin of joint `{}`, line {}, \
+                             composed with those before it)",
+                            joint.child, joint.name, joint.line
+                        ),
+                    });
+                }
+                stack.push((joint.child.as_str(), frame, owner, Some(j)));
+            }
+        }
+        if joints.is_empty() {
+            return Err(UrdfError::NoMovableJoint {
+                root: root.to_owned(),
+                tool: tool_link.unwrap_or(root).to_owned(),
+            });
+        }
+        let n = joints.len();
+        let tool = match tool_link {
+            None => ToolFrame {
+                name: body_links[n - 1].to_owned(),
+                pose: joints[n - 1].frame,
+                body: Some(n - 1),
+            },
+            Some(name) => {
+                let Some(&(owner, pose)) = owner_of.get(name) else {
+                    return Err(if self.link_index.contains_key(name) {
+                        UrdfError::ToolNotBelowRoot {
+                            tool: name.to_owned(),
+                            root: root.to_owned(),
+                        }
+                    } else {
+                        UrdfError::MissingToolLink {
+                            link: name.to_owned(),
+                            known: self.known_links(),
+                            total: robot.links.len(),
+                        }
+                    });
+                };
+                let Some(body) = owner else {
+                    return Err(UrdfError::NoMovableJoint {
+                        root: root.to_owned(),
+                        tool: name.to_owned(),
+                    });
+                };
+                ToolFrame {
+                    name: name.to_owned(),
+                    pose,
+                    body: Some(body),
+                }
+            }
+        };
+        let bodies: Vec<Body> = (0..n)
+            .map(|k| {
+                combine(
+                    body_links[k],
+                    &parts[k],
+                    Point3::from(joints[k].frame.translation.vector),
+                )
+            })
+            .collect();
+        let base = combine(root, &base_parts, Point3::origin());
+        let chain = Chain {
+            name: robot.name.clone(),
+            joints,
+            bodies,
+            parents,
+            frames,
+            tool,
             base: if base.is_massless() { None } else { Some(base) },
         };
         chain.validate()?;
@@ -481,6 +680,22 @@ fn combine(name: &str, parts: &[Part], origin: Point3<f64>) -> Body {
         com,
         inertia,
     }
+}
+
+/// The motion of a movable joint at position `q` in its own frame.
+fn joint_motion(joint: &JointTag, q: f64) -> Result<Isometry3<f64>, UrdfError> {
+    let axis = joint_axis(joint)?;
+    Ok(if joint.kind == JointType::Prismatic {
+        Isometry3::from_parts(
+            Translation3::from(axis.into_inner() * q),
+            UnitQuaternion::identity(),
+        )
+    } else {
+        Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&axis, q),
+        )
+    })
 }
 
 fn check_supported(joint: &JointTag) -> Result<(), UrdfError> {

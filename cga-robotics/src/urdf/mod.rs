@@ -60,7 +60,7 @@ mod xml;
 
 pub use tree::{link_tree, render_link_tree, LinkTreeEntry};
 
-use crate::chain::{Body, Chain, ChainError, JointKind};
+use crate::chain::{Body, Chain, ChainError, Joint, JointKind};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
@@ -238,6 +238,17 @@ pub enum UrdfError {
         /// How many links the URDF has.
         total: usize,
     },
+    /// The file has more than one link without a parent, and no root was chosen.
+    #[error(
+        "the URDF has {total} links without a parent ({}): choose the root link",
+        links.join(", ")
+    )]
+    MultipleRoots {
+        /// The first of them.
+        links: Vec<String>,
+        /// How many there are.
+        total: usize,
+    },
     /// The tool link is not a descendant of the root link.
     #[error("tool link `{tool}` is not below the root link `{root}`")]
     ToolNotBelowRoot {
@@ -364,6 +375,34 @@ impl Chain {
         import::Importer::new(&robot, options)?.build(tool_link)
     }
 
+    /// Reads the whole tree of a URDF file: every movable joint not locked by `options` a
+    /// body (depth-first from the root, children in file order), fixed and locked joints
+    /// merged into the body they hang from, every link and joint a named [`crate::chain::Frame`].
+    /// The tool is `tool_link` when given, else the last body's link.
+    pub fn from_urdf_tree_file(
+        path: impl AsRef<Path>,
+        tool_link: Option<&str>,
+        options: &UrdfOptions,
+    ) -> Result<Chain, UrdfError> {
+        let path = path.as_ref();
+        let xml = std::fs::read_to_string(path).map_err(|source| UrdfError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let robot = parse(&xml, &format!("in `{}`", path.display()))?;
+        import::Importer::new(&robot, options)?.build_tree(tool_link)
+    }
+
+    /// [`Chain::from_urdf_tree_file`] from URDF text.
+    pub fn from_urdf_tree_str(
+        xml: &str,
+        tool_link: Option<&str>,
+        options: &UrdfOptions,
+    ) -> Result<Chain, UrdfError> {
+        let robot = parse(xml, "(from a string)")?;
+        import::Importer::new(&robot, options)?.build_tree(tool_link)
+    }
+
     /// Reads the chain from the root link to `tool_link` from URDF text.
     pub fn from_urdf_str(xml: &str, tool_link: &str) -> Result<Chain, UrdfError> {
         Self::from_urdf_str_with(xml, tool_link, &UrdfOptions::default())
@@ -385,9 +424,10 @@ impl Chain {
     /// The root link is the base (named after [`Chain::base`], or `base`), each body is a link
     /// whose frame has the orientation of [`Joint::frame`] and its origin at [`Joint::point`]
     /// (so a revolute joint's axis passes through it), with an inertial in those axes; each
-    /// joint carries its origin relative to the previous link, its axis in its own frame and
+    /// joint carries its origin relative to its parent link, its axis in its own frame and
     /// its limits (a revolute joint without limits is written as `continuous`); the tool is a
-    /// link fixed to the last body, unless it is named like the last body.
+    /// link fixed to its body, unless it is named like that body. The named frames other
+    /// than the bodies' links are not written.
     pub fn to_urdf_string(&self) -> String {
         let mut taken: HashSet<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
         taken.insert(self.tool.name.as_str());
@@ -403,11 +443,16 @@ impl Chain {
         let _ = writeln!(out, "<robot name=\"{}\">", xml_escape(&self.name));
         let identity = Isometry3::identity();
         write_link(&mut out, &base_name, self.base.as_ref(), &identity);
-        let mut parent_name = base_name.as_str();
-        let mut parent_frame = identity;
-        for (joint, body) in self.joints.iter().zip(&self.bodies) {
-            let frame =
-                Isometry3::from_parts(Translation3::from(joint.point.coords), joint.frame.rotation);
+        let link_frame = |joint: &Joint| {
+            Isometry3::from_parts(Translation3::from(joint.point.coords), joint.frame.rotation)
+        };
+        let parent_of = |i: usize| match self.parent(i) {
+            None => (base_name.as_str(), identity),
+            Some(p) => (self.bodies[p].name.as_str(), link_frame(&self.joints[p])),
+        };
+        for (i, (joint, body)) in self.joints.iter().zip(&self.bodies).enumerate() {
+            let (parent_name, parent_frame) = parent_of(i);
+            let frame = link_frame(joint);
             let origin = parent_frame.inverse() * frame;
             let axis = frame.rotation.inverse() * joint.direction.into_inner();
             let kind = match (joint.kind, joint.limits.is_some()) {
@@ -455,9 +500,14 @@ impl Chain {
             }
             out.push_str("  </joint>\n");
             write_link(&mut out, &body.name, Some(body), &frame);
-            parent_name = &body.name;
-            parent_frame = frame;
         }
+        let (parent_name, parent_frame) = match self.joints.len() {
+            0 => (base_name.as_str(), identity),
+            _ => {
+                let b = self.tool_body();
+                (self.bodies[b].name.as_str(), link_frame(&self.joints[b]))
+            }
+        };
         if self.tool.name != parent_name {
             let joint_names: HashSet<&str> = self.joints.iter().map(|j| j.name.as_str()).collect();
             let tool_joint = unique_name(&format!("{}_joint", self.tool.name), &joint_names);

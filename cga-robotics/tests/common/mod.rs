@@ -76,7 +76,10 @@ pub fn generated_chain(n: usize, seed: u64) -> Chain {
                 Translation3::from(origin.coords),
                 UnitQuaternion::identity(),
             ),
+            body: None,
         },
+        parents: Vec::new(),
+        frames: Vec::new(),
         base: None,
     }
 }
