@@ -458,10 +458,15 @@ impl PyModel {
         self.model.name()
     }
 
-    /// The joint names, base to tool.
+    /// The names of the coordinates, the order of ``q``: every movable joint that follows no
+    /// other (a mimic joint is not one), depth-first from the root.
     #[getter]
     fn joint_names(&self) -> Vec<String> {
-        self.model.joint_names().to_vec()
+        self.model
+            .coordinate_names()
+            .into_iter()
+            .map(str::to_owned)
+            .collect()
     }
 
     /// The tool link's name.

@@ -6,14 +6,14 @@
 //! is a symmetric map from screw bivectors (twists, `(ω, v)`) to wrenches (`(n, f)`), held as
 //! its 6×6 matrix; a body's own spatial inertia `𝕀_i` is the first term.
 //!
-//! * forward: the body twists `V_i = V_{i−1} + q̇_i S'_i`, the velocity-product
-//!   accelerations `c_i = q̇_i Ṡ'_i` (`Ṡ'_i = S'_i × V_{i−1}`, the commutator) and the bias
+//! * forward: the body twists `V_i = V_{λ(i)} + q̇_i S'_i`, the velocity-product
+//!   accelerations `c_i = q̇_i Ṡ'_i` (`Ṡ'_i = S'_i × V_{λ(i)}`, the commutator) and the bias
 //!   wrenches `p_i = V_i ×* 𝕀_i V_i`;
 //! * backward (tip to base): `U_i = 𝕀^A_i S'_i`, `D_i = S'_i · U_i` (the power pairing),
 //!   `u_i = τ_i − S'_i · p^A_i`; the parent receives `𝕀^A_i − U_i U_iᵀ / D_i` and
 //!   `p^A_i + (𝕀^A_i − U_i U_iᵀ / D_i) c_i + U_i u_i / D_i`;
 //! * forward again from the base acceleration `A_0 = −g` (gravity as an upward acceleration
-//!   of the base): `A'_i = A_{i−1} + c_i`, `q̈_i = (u_i − U_i · A'_i) / D_i`,
+//!   of the base): `A'_i = A_{λ(i)} + c_i`, `q̈_i = (u_i − U_i · A'_i) / D_i`,
 //!   `A_i = A'_i + q̈_i S'_i`.
 //!
 //! Each `D_i` is positive for a chain whose every joint moves some mass or inertia; a

@@ -13,7 +13,7 @@
 //! matrix in O(n²): with each body's spatial inertia about the world origin `𝕀_i` (mass,
 //! first moment `m_i c'_i`, rotational inertia `R_i I_i R_iᵀ + m_i(|c'_i|² 1 − c'_i c'_iᵀ)`)
 //! acting on a screw bivector through its Plücker coordinates, and the composite inertias
-//! `𝕀^c_i = Σ_{k≥i} 𝕀_k` (a plain sum: everything is in world axes), `M_ij = S'_j · 𝕀^c_i S'_i`
+//! `𝕀^c_i = Σ_{k ∈ subtree(i)} 𝕀_k` (a plain sum: everything is in world axes), `M_ij = S'_j · 𝕀^c_i S'_i`
 //! for `j ≤ i`, the power pairing of an axis with the momentum wrench of another.
 
 use crate::cga::{Line, Point};

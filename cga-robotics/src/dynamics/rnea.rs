@@ -3,13 +3,15 @@
 //!
 //! All quantities are in world axes, so no frame changes are needed between bodies:
 //!
-//! * forward: the body twists `V_i = V_{i−1} + q̇_i S'_i`, the axis rates
-//!   `Ṡ'_i = S'_i × V_{i−1}` (commutator, as in the line Jacobian of eq. 12) and the spatial
-//!   accelerations `A_i = A_{i−1} + q̈_i S'_i + q̇_i Ṡ'_i`, starting from `A_0 = −g` (the base
+//! * forward: the body twists `V_i = V_{λ(i)} + q̇_i S'_i`, the axis rates
+//!   `Ṡ'_i = S'_i × V_{λ(i)}` (commutator, as in the line Jacobian of eq. 12) and the spatial
+//!   accelerations `A_i = A_{λ(i)} + q̈_i S'_i + q̇_i Ṡ'_i`, starting from `A_0 = −g` (the base
 //!   accelerating upwards stands for gravity);
 //! * each body's wrench `F_i = 𝕀_i A_i + V_i ×* 𝕀_i V_i` (`𝕀_i` the spatial inertia about the
 //!   world origin, `×*` the spatial force cross product);
-//! * backward: the composite wrenches `F^c_i = Σ_{k≥i} F_k` and `τ_i = S'_i · F^c_i`.
+//! * backward: the composite wrenches `F^c_i = Σ_{k ∈ subtree(i)} F_k` and `τ_i = S'_i · F^c_i`
+//!   (λ(i) is the parent body of `i`, [`Model::parents`]; the external wrenches of
+//!   [`rnea_with_external`] are subtracted from the bodies' wrenches).
 //!
 //! This replaces the paper's `M q̈ + Vᵀ m V̇ q̇ + Vᵀ m a` (eqs. 14–18), whose Coriolis term
 //! misses the rotational part (see [`crate::coriolis`]).

@@ -30,7 +30,7 @@
 //! with the standard sign `eo = ½(e5 − e4)` (so points are null); the motors are unaffected.
 //!
 //! [`forward_velocities`] adds the body twists `V_i = Σ_{j≤i} q̇_j S'_j` and the axis rates
-//! `Ṡ'_j = ½(S'_j V_{j−1} − V_{j−1} S'_j)` (the commutator: `∂S'_j/∂q_k = S'_j × S'_k` for
+//! `Ṡ'_j = ½(S'_j V_{λ(j)} − V_{λ(j)} S'_j)` (the commutator: `∂S'_j/∂q_k = S'_j × S'_k` for
 //! `k < j`, the same identity as the paper's line Jacobian).
 
 use super::bodies;
@@ -344,7 +344,7 @@ impl Data {
 
 /// The velocity pass after the placements: body twists `V_i = Σ_{j≤i} q̇_j S'_j`
 /// (screw bivectors: direction = angular velocity, moment = velocity of the body point at the
-/// origin) and axis rates `Ṡ'_j = S'_j × V_{j−1}` (commutator), into `data`.
+/// origin) and axis rates `Ṡ'_j = S'_j × V_{λ(j)}` (commutator), into `data`.
 ///
 /// # Panics
 ///

@@ -24,7 +24,7 @@
 //!   its inverse `J⁻¹`; it is 6×5 of rank 5, so only a pseudo-inverse exists.
 //!
 //! Time derivatives (given `q̇`): with the body twists `V_i` and axis rates
-//! `Ṡ'_j = S'_j × V_{j−1}` of
+//! `Ṡ'_j = S'_j × V_{λ(j)}` of
 //! [`forward_velocities`],
 //! `d/dt (X'_p · S'_j) = Ẋ'_p · S'_j + X'_p · Ṡ'_j` with `Ẋ'_p = X'_p · V_n`, and
 //! `d/dt α_j = L̇'_p × S'_j + L'_p × Ṡ'_j` with `L̇'_p = L'_p × V_n` (`×` the commutator).
