@@ -11,10 +11,11 @@
 //! Newton–Euler), the Coriolis matrix, gravity and the forward dynamics; [`ik`] and
 //! [`control`] use these for inverse kinematics and the paper's block-control super-twisting
 //! controller (and a computed-torque baseline), tracking the tool position and z axis;
-//! [`simulation`] closes the loop on a plant model into a [`record::RunRecord`]; and the app
-//! (the default `cli` feature: TOML scenarios, sweeps, figures and the `cga-arm` binary) sits
-//! on top, so `default-features = false` leaves the library alone. The paper, its corrections
-//! and the choices it leaves open are in `docs/model.md`.
+//! [`simulation`] closes the loop on a plant model into a [`record::RunRecord`]; the
+//! non-default `scenario` feature adds `scenario`, a run described in TOML and its runner.
+//! The application (figures, sweeps and the `cga-arm` binary) is the separate `cga-arm`
+//! crate, so the default features are the library alone. The paper, its corrections and the
+//! choices it leaves open are in `docs/model.md`.
 #![forbid(unsafe_code)]
 
 pub mod cga;
@@ -33,16 +34,11 @@ pub mod simulation;
 pub mod urdf;
 
 #[cfg(feature = "scenario")]
-pub mod app;
+pub mod scenario;
 
 // The algorithms at their historical paths (`cga_robotics::crba::crba`, …).
 pub use dynamics::{aba, coriolis, crba, forward_dynamics, gravity, rnea};
 pub use kinematics::{forward_kinematics, jacobian};
-
-#[cfg(feature = "scenario")]
-pub use app::scenario;
-#[cfg(feature = "cli")]
-pub use app::{plot, sweep};
 
 #[doc = include_str!("../../README.md")]
 #[cfg(doctest)]

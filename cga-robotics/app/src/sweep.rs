@@ -16,11 +16,11 @@
 //! write `sweep.csv` (read back by [`read_sweep_csv`]) and `sweep.png` / `sweep.svg`;
 //! [`sweep_table`] is the printed summary.
 
-use crate::app::plot::PlotError;
-use crate::record::RunRecord;
-use crate::rng::Rng;
-use crate::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
-use crate::simulation::DisturbanceKind;
+use crate::plot::PlotError;
+use cga_robotics::record::RunRecord;
+use cga_robotics::rng::Rng;
+use cga_robotics::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
+use cga_robotics::simulation::DisturbanceKind;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -285,7 +285,7 @@ pub fn write_sweep_csv(path: &Path, rows: &[SweepRow]) -> Result<(), SweepError>
         path: path.to_path_buf(),
         source,
     };
-    crate::app::write_atomically(
+    crate::write_atomically(
         path,
         |tmp| write_rows(tmp, rows).map_err(err),
         |e| err(e.into()),
@@ -520,10 +520,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-const FONT: &str = crate::app::plot::FONT;
+const FONT: &str = crate::plot::FONT;
 
 fn ensure_font() -> Result<(), PlotError> {
-    crate::app::plot::glyph_font().map(|_| ())
+    crate::plot::glyph_font().map(|_| ())
 }
 
 /// A tick label with at most 3 significant digits, plain decimal from 1e-3 to 1e4.
@@ -702,7 +702,7 @@ pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, P
         }
     };
     let png = dir.join("sweep.png");
-    crate::app::write_atomically(
+    crate::write_atomically(
         &png,
         |tmp| {
             let root = BitMapBackend::new(tmp, (w, h)).into_drawing_area();
@@ -711,7 +711,7 @@ pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, P
         io_err(&png),
     )?;
     let svg = dir.join("sweep.svg");
-    crate::app::write_atomically(
+    crate::write_atomically(
         &svg,
         |tmp| {
             let root = SVGBackend::new(tmp, (w, h)).into_drawing_area();

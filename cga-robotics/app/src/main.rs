@@ -1,4 +1,4 @@
-//! `cga-arm`: the command-line front end of `cga-robotics`.
+//! `cga-arm`: the command-line front end of `cga-robotics` (the binary of the `cga-arm` crate).
 //!
 //! ```text
 //! cga-arm eval --urdf FILE --tool LINK [--lock NAME=VALUE]... [--lock-others]
@@ -23,7 +23,7 @@
 //! effective configuration: `--config DIR/config.toml` repeats the run), `summary.txt`,
 //! `summary.json` and the figures into `--out` (default `out/`), and prints the summary.
 //! `sweep` runs both controllers over randomised plants, disturbances and starts
-//! ([`cga_robotics::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
+//! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
 //! field holding one, like the reference file `paper_arm.json`; `-` reads standard input) and
@@ -50,17 +50,16 @@
 // does not matter.
 #![allow(clippy::result_large_err)]
 
+use cga_arm::outputs::{write_outputs, OutputError};
+use cga_arm::plot::PlotError;
+use cga_arm::sweep::{
+    run_sweep, sweep_table, write_sweep_csv, write_sweep_plot, SweepError, SweepOptions,
+};
 use cga_robotics::chain::Chain;
 use cga_robotics::eval::{eval_states, parse_states, EvalError, EvalOutput, StatesParseError};
 use cga_robotics::model::{Model, ModelError};
-use cga_robotics::plot::PlotError;
 use cga_robotics::scenario::RobotSpec;
-use cga_robotics::scenario::{
-    write_outputs, ConfigError, ControllerKind, OutputError, Scenario, ScenarioConfig,
-};
-use cga_robotics::sweep::{
-    run_sweep, sweep_table, write_sweep_csv, write_sweep_plot, SweepError, SweepOptions,
-};
+use cga_robotics::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
 use cga_robotics::urdf::{link_tree, render_link_tree, UrdfError, UrdfOptions};
 use clap::{ArgGroup, Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};

@@ -14,7 +14,7 @@ fn run(args: &[&str]) -> Output {
 
 fn robot(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data/robots")
+        .join("../tests/data/robots")
         .join(name)
         .display()
         .to_string()

@@ -7,7 +7,7 @@ use std::process::{Command, Output};
 
 fn data(file: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
+        .join("../tests/data")
         .join(file)
 }
 

@@ -1,10 +1,10 @@
-//! Tests of `cga_robotics::record` (CSV, summary) and `cga_robotics::plot` (figures) on
+//! Tests of `cga_robotics::record` (CSV, summary) and `cga_arm::plot` (figures) on
 //! synthetic runs.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use cga_robotics::plot::{write_figures, PlotError};
+use cga_arm::plot::{write_figures, PlotError};
 use cga_robotics::record::{csv_header, RecordError, RunRecord, Sample};
 
 // ---------------------------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 use std::cell::Cell;
 use std::path::PathBuf;
 
+use cga_arm::outputs::write_outputs;
 use cga_robotics::chain::Chain;
 use cga_robotics::control::{
     angle_deg, pose_ik, ComputedTorquePd, Controller, PdGains, Reference, SuperTwistingController,
@@ -13,9 +14,7 @@ use cga_robotics::control::{
 use cga_robotics::forward_kinematics::forward_kinematics;
 use cga_robotics::model::{Data, Model};
 use cga_robotics::record::{RunRecord, Sample};
-use cga_robotics::scenario::{
-    write_outputs, ConfigError, ControllerKind, RobotSpec, Scenario, ScenarioConfig,
-};
+use cga_robotics::scenario::{ConfigError, ControllerKind, RobotSpec, Scenario, ScenarioConfig};
 use cga_robotics::simulation::{simulate, DisturbanceKind, SimulationOptions};
 use nalgebra::Vector3;
 
@@ -422,7 +421,7 @@ fn config_round_trip() {
     assert_eq!(&back, s.config());
     assert_eq!(Scenario::new(back).unwrap().config(), s.config());
     // a URDF robot with noise: the drawn seed and the absolute URDF path are written back
-    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/paper_arm.urdf");
+    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/data/paper_arm.urdf");
     let mut c = ScenarioConfig {
         robot: RobotSpec::Urdf {
             urdf: urdf.clone(),
@@ -525,7 +524,7 @@ fn bad_configurations_name_the_field() {
 
 #[test]
 fn sweep_is_deterministic_and_covers_both_controllers() {
-    use cga_robotics::sweep::{run_sweep, sweep_draws, sweep_table, SweepOptions};
+    use cga_arm::sweep::{run_sweep, sweep_draws, sweep_table, SweepOptions};
     let opts = SweepOptions {
         runs: 2,
         duration: 2.2,
@@ -555,7 +554,7 @@ fn sweep_is_deterministic_and_covers_both_controllers() {
 
 #[test]
 fn sweep_csv_round_trips_at_full_precision_and_checks_its_header() {
-    use cga_robotics::sweep::{read_sweep_csv, write_sweep_csv, SweepDraw, SweepError, SweepRow};
+    use cga_arm::sweep::{read_sweep_csv, write_sweep_csv, SweepDraw, SweepError, SweepRow};
     let dir = temp_dir("sweep-csv");
     let row = |run: usize, controller, x: f64, stopped: Option<&str>| SweepRow {
         draw: SweepDraw {

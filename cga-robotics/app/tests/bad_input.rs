@@ -555,7 +555,7 @@ fn sweep_prints_progress_lines_when_stderr_is_not_a_terminal() {
     for k in 1..=4 {
         assert!(err.contains(&format!("sweep: {k}/4 simulations")), "{err}");
     }
-    let rows = cga_robotics::sweep::read_sweep_csv(&dir.join("sweep.csv")).unwrap();
+    let rows = cga_arm::sweep::read_sweep_csv(&dir.join("sweep.csv")).unwrap();
     assert_eq!(rows.len(), 4);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,4 +1,4 @@
-//! The configuration of a closed-loop run (TOML, serde) and its outputs.
+//! The configuration of a closed-loop run (TOML, serde) and its runner (feature `scenario`).
 //!
 //! A [`ScenarioConfig`] holds every parameter of a run; [`ScenarioConfig::default`] is the
 //! paper's scenario (section 5 as `docs/model.md` completes it): the built-in 5-DOF arm, the
@@ -77,11 +77,7 @@
 //! **effective** configuration: written as `config.toml` it repeats the run exactly.
 
 mod config;
-#[cfg(feature = "cli")]
-mod outputs;
 mod run;
 
 pub use config::*;
-#[cfg(feature = "cli")]
-pub use outputs::{write_outputs, OutputError, Outputs, KEPT_FILES, RUN_FILES};
 pub use run::{arm_reach, Scenario, MAX_CSV_BYTES};

@@ -32,7 +32,7 @@ use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
 };
 
-use crate::record::{RecordError, RunRecord};
+use cga_robotics::record::{RecordError, RunRecord};
 
 mod animation;
 mod arm;
@@ -47,7 +47,7 @@ use style::*;
 use text::*;
 
 /// The bundled font (DejaVu Sans; licence in `assets/DejaVuSans-LICENSE.txt`).
-pub(crate) static FONT_TTF: &[u8] = include_bytes!("../../../assets/DejaVuSans.ttf");
+pub(crate) static FONT_TTF: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 pub(crate) const FONT: &str = "sans-serif";
 
 /// Errors of [`write_figures`]. Every variant that concerns a file names the file.

@@ -1,10 +1,9 @@
 //! Writing a finished run into a folder: the CSV, the effective configuration, the summary
 //! and the figures.
 
-use super::config::ConfigError;
-use super::run::Scenario;
-use crate::app::plot::{write_figures, PlotError};
-use crate::record::{RecordError, RunRecord, Summary};
+use crate::plot::{write_figures, PlotError};
+use cga_robotics::record::{RecordError, RunRecord, Summary};
+use cga_robotics::scenario::{ConfigError, Scenario};
 use std::path::{Path, PathBuf};
 
 /// Why the outputs of a run could not be written.
