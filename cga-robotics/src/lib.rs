@@ -13,9 +13,9 @@
 //! controller (and a computed-torque baseline), tracking the tool position and z axis;
 //! [`simulation`] closes the loop on a plant model into a [`record::RunRecord`]; the
 //! non-default `scenario` feature adds `scenario`, a run described in TOML and its runner.
-//! The application (figures, sweeps and the `cga-arm` binary) is the separate `cga-arm`
-//! crate, so the default features are the library alone. The paper, its corrections and the
-//! choices it leaves open are in `docs/model.md`.
+//! The application (figures, sweeps, the browser view and the `cga-arm` binary) is the
+//! separate `cga-arm` crate, so the default features are the library alone. The paper, its
+//! corrections and the choices it leaves open are in `docs/model.md`.
 #![forbid(unsafe_code)]
 
 pub mod cga;

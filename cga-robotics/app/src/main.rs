@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cga-arm eval --urdf FILE --tool LINK [--lock NAME=VALUE]... [--lock-others]
-//!               [--gravity GX,GY,GZ] --states STATES.json [--pretty]
+//!               [--gravity GX,GY,GZ] --states STATES.json [--pretty] [--view VIEW.html]
 //! cga-arm eval --paper-arm [--gravity GX,GY,GZ] --states STATES.json
 //! cga-arm simulate [--out DIR] [--duration SECONDS] [--config FILE.toml]
 //!                  [--controller super-twisting|computed-torque] [--no-figures]
@@ -21,14 +21,16 @@
 //! `simulate` runs the closed loop (default: the paper's scenario for 10 s; see
 //! [`cga_robotics::scenario`] for the configuration) and writes `run.csv`, `config.toml` (the
 //! effective configuration: `--config DIR/config.toml` repeats the run), `summary.txt`,
-//! `summary.json` and the figures into `--out` (default `out/`), and prints the summary.
+//! `summary.json`, `view.html` (the run in 3-D, opened in any browser: [`cga_arm::view`])
+//! and the figures into `--out` (default `out/`), and prints the summary.
 //! `sweep` runs both controllers over randomised plants, disturbances and starts
 //! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
 //! field holding one, like the reference file `paper_arm.json`; `-` reads standard input) and
 //! prints `{"states": [...]}` with every kinematic and dynamic quantity of
-//! [`cga_robotics::eval::StateOut`]. Joint limits are ignored.
+//! [`cga_robotics::eval::StateOut`]. Joint limits are ignored. `--view FILE` also writes the
+//! states as a 3-D view, one frame per state.
 //!
 //! Every error (unreadable or malformed file, wrong vector length, bad option, a result that
 //! is not a finite number, a run too large to start) prints a message naming the file or
@@ -55,6 +57,7 @@ use cga_arm::plot::PlotError;
 use cga_arm::sweep::{
     run_sweep, sweep_table, write_sweep_csv, write_sweep_plot, SweepError, SweepOptions,
 };
+use cga_arm::view::{ViewData, ViewError};
 use cga_robotics::chain::Chain;
 use cga_robotics::eval::{eval_states, parse_states, EvalError, EvalOutput, StatesParseError};
 use cga_robotics::model::{Model, ModelError};
@@ -267,6 +270,10 @@ struct EvalArgs {
     /// Indent the output.
     #[arg(long)]
     pretty: bool,
+    /// Also write the states as a 3-D view (one self-contained HTML page, one frame per
+    /// state) to this file.
+    #[arg(long, value_name = "VIEW.html")]
+    view: Option<PathBuf>,
 }
 
 /// A parsed `--gravity` value.
@@ -365,6 +372,9 @@ enum CliError {
     /// The sweep figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// The `eval --view` page could not be written.
+    #[error("--view: {0}")]
+    View(#[from] ViewError),
     /// A bad `sweep` option.
     #[error("--{option} {message}")]
     Option {
@@ -470,10 +480,16 @@ fn run_eval(args: &EvalArgs) -> Result<(), CliError> {
         name: name.clone(),
         source,
     })?;
-    let states = eval_states(&model, &states).map_err(|source| CliError::Eval {
+    let evaluated = eval_states(&model, &states).map_err(|source| CliError::Eval {
         name: name.clone(),
         source,
     })?;
+    if let Some(path) = &args.view {
+        let title = format!("cga-arm eval: {name}");
+        ViewData::from_states(&model, states.iter().map(|s| s.q.as_slice()), &title)?
+            .write(path)?;
+    }
+    let states = evaluated;
     let incomplete: Vec<String> = states
         .iter()
         .filter_map(|s| s.dynamics_error.clone())

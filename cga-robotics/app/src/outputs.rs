@@ -1,7 +1,8 @@
-//! Writing a finished run into a folder: the CSV, the effective configuration, the summary
-//! and the figures.
+//! Writing a finished run into a folder: the CSV, the effective configuration, the summary,
+//! the browser view and the figures.
 
 use crate::plot::{write_figures, PlotError};
+use crate::view::{ViewData, ViewError};
 use cga_robotics::record::{RecordError, RunRecord, Summary};
 use cga_robotics::scenario::{ConfigError, Scenario};
 use std::path::{Path, PathBuf};
@@ -27,6 +28,9 @@ pub enum OutputError {
     /// The configuration could not be written.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// The browser view could not be written.
+    #[error(transparent)]
+    View(#[from] ViewError),
     /// The output folder exists and is not a run folder: it is not replaced.
     #[error(
         "output folder `{}` exists and is not a `cga-arm simulate` run ({reason}): it is left \
@@ -58,6 +62,7 @@ pub const RUN_FILES: &[&str] = &[
     "summary.txt",
     "summary.json",
     "stopped.txt",
+    "view.html",
     "arm.gif",
     "fig1a_position.png",
     "fig1a_position.svg",
@@ -138,8 +143,9 @@ fn beside(dir: &Path, tag: &str) -> Result<PathBuf, OutputError> {
 }
 
 /// Writes a run's outputs into the folder `dir`: `run.csv`, `config.toml` (the effective
-/// configuration), `summary.txt`, `summary.json`, for a run that stopped early `stopped.txt`
-/// (why and when), and with `figures` the figures of [`write_figures`].
+/// configuration), `summary.txt`, `summary.json`, `view.html` (the run in 3-D in a browser,
+/// [`crate::view`]), for a run that stopped early `stopped.txt` (why and when), and with
+/// `figures` the figures of [`write_figures`].
 ///
 /// Atomic: everything is written into a temporary folder beside `dir`, which is renamed into
 /// place once complete, so `dir` is always either the previous complete run or the new one
@@ -237,6 +243,14 @@ fn write_into(
                 scenario.options().simulated_duration()
             ),
         )?;
+    }
+    if !record.is_empty() {
+        let title = format!(
+            "cga-arm simulate: {} s, {}",
+            record.t.last().copied().unwrap_or(0.0),
+            scenario.config().controller
+        );
+        ViewData::from_record(scenario.plant(), record, &title)?.write(&tmp.join("view.html"))?;
     }
     if figures && !record.is_empty() {
         write_figures(record, tmp)?;
