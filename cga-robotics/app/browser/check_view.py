@@ -10,7 +10,8 @@ RUN_DIR/view.html at t = 0 and at t = 5 s (view.html?t=...), and fails when
   (written by the simulation from the library's forward kinematics) at the shown frame's
   time, projected with the page's own camera matrices, must land on a pixel of the tool's
   colour, in a dot of that colour centred within 2 px of it,
-* the frames at t = 0 and t = 5 s do not differ (the robot moved).
+* the frames at t = 0 and t = 5 s do not differ (the robot moved),
+* Play does not advance the time, or the timeline does not seek.
 
 Usage: check_view.py RUN_DIR [--screenshots DIR] [--chromium PATH]
 The screenshots are written as view_t0.png and view_t5.png (into RUN_DIR by default).
@@ -336,6 +337,24 @@ def main():
                     f.write(png)
                 print(f"wrote {out}")
                 frames.append(check_frame(f"t = {t} s", state, png, run_csv))
+            # the controls: Play advances the time, the timeline seeks, no error meanwhile
+            browser.events.clear()
+            played = browser.send("Runtime.evaluate", {
+                "expression": "new Promise(r => { const t0 = window.cgaView.t;"
+                              " document.getElementById('play').click();"
+                              " setTimeout(() => { const t1 = window.cgaView.t;"
+                              " document.getElementById('play').click();"
+                              " const s = document.getElementById('timeline');"
+                              " s.value = '0'; s.dispatchEvent(new Event('input'));"
+                              " requestAnimationFrame(() => requestAnimationFrame(() =>"
+                              " r([t0, t1, window.cgaView.t]))); }, 600); })",
+                "awaitPromise": True, "returnByValue": True}, session)["result"]["value"]
+            errors = console_errors(browser.events)
+            print(f"Play for 0.6 s: t {played[0]:.3f} -> {played[1]:.3f} s; timeline to 0: t = {played[2]:.3f} s")
+            if errors:
+                raise Failure("the controls logged errors:\n  " + "\n  ".join(errors))
+            if not (played[1] > played[0] + 0.1 and played[2] == 0):
+                raise Failure(f"Play or the timeline did not move the time: {played}")
         finally:
             browser.close()
     (p0, rows0, canvas), (p5, rows5, _) = frames
