@@ -1,13 +1,15 @@
 //! `cga-arm`: the application on top of `cga-robotics`. It writes a run's outputs
 //! ([`outputs`]: the CSV, the effective configuration, the summary, the browser view and the
 //! figures), draws the figures and the GIF ([`plot`]) and the browser view ([`view`]), and
-//! runs the Monte-Carlo sweep ([`sweep`]); the `cga-arm` binary is its command line. The
+//! runs the Monte-Carlo sweep ([`sweep`]), in shards on several machines if need be
+//! ([`shard`]); the `cga-arm` binary is its command line. The
 //! scenario files themselves (TOML, the [`Scenario`](cga_robotics::scenario::Scenario)
 //! runner) are the library's `cga_robotics::scenario`, behind its `scenario` feature, so
 //! that other front ends (the Python bindings) share them without this crate's dependencies.
 
 pub mod outputs;
 pub mod plot;
+pub mod shard;
 pub mod sweep;
 pub mod view;
 

@@ -8,7 +8,8 @@
 //!                  [--controller super-twisting|computed-torque] [--no-figures]
 //!                  [--lock NAME=VALUE]... [--lock-others]
 //! cga-arm sweep [--runs N] [--out DIR] [--duration SECONDS] [--seed SEED] [--config FILE.toml]
-//!               [--lock NAME=VALUE]... [--lock-others]
+//!               [--lock NAME=VALUE]... [--lock-others] [--shard K/N]
+//! cga-arm sweep merge DIR... [--out DIR]
 //! cga-arm links --urdf FILE
 //! ```
 //!
@@ -24,7 +25,10 @@
 //! `summary.json`, `view.html` (the run in 3-D, opened in any browser: [`cga_arm::view`])
 //! and the figures into `--out` (default `out/`), and prints the summary.
 //! `sweep` runs both controllers over randomised plants, disturbances and starts
-//! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
+//! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`; with
+//! `--shard K/N` only the K-th of N slices of the same draws (and `shard.json`), and
+//! `sweep merge` joins the shards' folders into the whole sweep's files
+//! ([`cga_arm::shard`]).
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
 //! field holding one, like the reference file `paper_arm.json`; `-` reads standard input) and
@@ -54,6 +58,7 @@
 
 use cga_arm::outputs::{write_outputs, OutputError};
 use cga_arm::plot::PlotError;
+use cga_arm::shard::{merge_sweeps, write_shard_info, MergeError, Shard, ShardInfo, SHARD_FILE};
 use cga_arm::sweep::{
     run_sweep, sweep_table, write_sweep_csv, write_sweep_plot, SweepError, SweepOptions,
 };
@@ -212,7 +217,15 @@ struct SimulateArgs {
 
 /// `sweep` options.
 #[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
 struct SweepArgs {
+    /// `sweep merge`: join shards instead of running.
+    #[command(subcommand)]
+    action: Option<SweepAction>,
+    /// Run only shard K of N: the draws i with i mod N = K − 1 (K from 1), writing their
+    /// sweep.csv and shard.json; `sweep merge` joins the N folders.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
     /// Number of randomised draws (each runs both controllers).
     #[arg(long, value_name = "N", default_value_t = 32)]
     runs: usize,
@@ -235,6 +248,26 @@ struct SweepArgs {
     config: Option<PathBuf>,
     #[command(flatten)]
     locks: LockArgs,
+}
+
+/// What `sweep` does besides running.
+#[derive(Debug, Subcommand)]
+enum SweepAction {
+    /// Join the sweep.csv of shards (`sweep --shard K/N` folders) into the table and the
+    /// figures one run of all the draws gives; the merged sweep.csv is byte for byte the one
+    /// of that single run.
+    Merge(MergeArgs),
+}
+
+/// `sweep merge` options.
+#[derive(Debug, Args)]
+struct MergeArgs {
+    /// The shards' folders.
+    #[arg(required = true, value_name = "DIR")]
+    dirs: Vec<PathBuf>,
+    /// Output folder for sweep.csv, sweep.png and sweep.svg (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
 }
 
 /// Which robot: a URDF chain or the paper's built-in arm.
@@ -369,6 +402,9 @@ enum CliError {
     /// The sweep failed.
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// The shards could not be merged, or a shard's record written.
+    #[error(transparent)]
+    Merge(#[from] MergeError),
     /// The sweep figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -603,7 +639,34 @@ fn progress_interval() -> Duration {
         .map_or(Duration::from_secs(5), Duration::from_secs_f64)
 }
 
+fn run_merge(args: &MergeArgs) -> Result<(), CliError> {
+    let start = Instant::now();
+    let rows = merge_sweeps(&args.dirs)?;
+    std::fs::create_dir_all(&args.out).map_err(|source| CliError::CreateDir {
+        path: args.out.clone(),
+        source,
+    })?;
+    let csv = args.out.join("sweep.csv");
+    write_sweep_csv(&csv, &rows)?;
+    let figs = write_sweep_plot(&args.out, &rows)?;
+    print_text(&format!(
+        "{}{} simulations from {} shard folders merged in {:.1} s; wrote {} and {}\n",
+        sweep_table(&rows),
+        rows.len(),
+        args.dirs.len(),
+        start.elapsed().as_secs_f64(),
+        csv.display(),
+        figs.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
 fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
+    if let Some(SweepAction::Merge(merge)) = &args.action {
+        return run_merge(merge);
+    }
     let mut base = match &args.config {
         Some(path) => ScenarioConfig::from_file(path)?,
         None => ScenarioConfig::default(),
@@ -635,15 +698,23 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
         duration: args.duration,
         seed: args.seed,
         base,
+        shard: args.shard,
         ..SweepOptions::default()
     };
-    let total = 2 * args.runs as u64;
+    let draws = match args.shard {
+        Some(s) => (0..args.runs).filter(|&i| s.contains(i)).count(),
+        None => args.runs,
+    };
+    let total = (ControllerKind::ALL.len() * draws) as u64;
     let terminal = std::io::stderr().is_terminal();
     let lines = ProgressLines::new(total, progress_interval());
     if !terminal {
         eprintln!(
-            "sweep: {} draws × {} controllers of {} s each",
-            args.runs,
+            "sweep: {draws} draws{} × {} controllers of {} s each",
+            args.shard.map_or(String::new(), |s| format!(
+                " (shard {s} of {} draws)",
+                args.runs
+            )),
             ControllerKind::ALL.len(),
             args.duration
         );
@@ -676,6 +747,28 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
     let csv = args.out.join("sweep.csv");
     write_sweep_csv(&csv, &rows)?;
     let figs = write_sweep_plot(&args.out, &rows)?;
+    match args.shard {
+        Some(s) => write_shard_info(
+            &args.out,
+            &ShardInfo {
+                shard: s.index(),
+                of: s.count(),
+                runs: args.runs,
+                seed: args.seed,
+                duration: args.duration,
+            },
+        )?,
+        // a whole sweep: an earlier shard's record no longer describes the folder
+        None => match std::fs::remove_file(args.out.join(SHARD_FILE)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(CliError::CreateDir {
+                    path: args.out.join(SHARD_FILE),
+                    source: e,
+                })
+            }
+            _ => {}
+        },
+    }
     print_text(&format!(
         "{}{} simulations of {} s in {:.1} s of wall time; wrote {} and {}\n",
         sweep_table(&rows),

@@ -78,7 +78,7 @@ pub const RUN_FILES: &[&str] = &[
 
 /// The files of a `cga-arm sweep` (whose default folder is the same `out/`): allowed in a run
 /// folder, and carried over (hard-linked) into the run that replaces it.
-pub const KEPT_FILES: &[&str] = &["sweep.csv", "sweep.png", "sweep.svg"];
+pub const KEPT_FILES: &[&str] = &["sweep.csv", "sweep.png", "sweep.svg", "shard.json"];
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |source| OutputError::Io {

@@ -14,9 +14,11 @@
 //! a [`SweepRow`]: the parameters, RMS and max position and orientation errors for `t ≥ 2 s`,
 //! the peak torque and whether the run diverged. [`write_sweep_csv`] and [`write_sweep_plot`]
 //! write `sweep.csv` (read back by [`read_sweep_csv`]) and `sweep.png` / `sweep.svg`;
-//! [`sweep_table`] is the printed summary.
+//! [`sweep_table`] is the printed summary. [`crate::shard`] splits a sweep into shards for
+//! several machines and merges their tables.
 
 use crate::plot::PlotError;
+use crate::shard::Shard;
 use cga_robotics::record::RunRecord;
 use cga_robotics::rng::Rng;
 use cga_robotics::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
@@ -101,6 +103,8 @@ pub struct SweepOptions {
     pub base: ScenarioConfig,
     /// The ranges.
     pub ranges: SweepRanges,
+    /// Only the draws of this shard (`None`: all of them); see [`crate::shard`].
+    pub shard: Option<Shard>,
 }
 
 impl Default for SweepOptions {
@@ -111,6 +115,7 @@ impl Default for SweepOptions {
             seed: 1,
             base: ScenarioConfig::default(),
             ranges: SweepRanges::default(),
+            shard: None,
         }
     }
 }
@@ -212,8 +217,9 @@ fn row_of(draw: &SweepDraw, controller: ControllerKind, rec: &RunRecord) -> Swee
     }
 }
 
-/// Runs every draw with both controllers, in parallel; `progress` is called after each
-/// simulation (from any thread). Rows come in draw order, super-twisting first. Each draw's
+/// Runs every draw (or every draw of `opts.shard`) with both controllers, in parallel;
+/// `progress` is called after each simulation (from any thread). Rows come in draw order,
+/// super-twisting first. Each draw's
 /// scenario is built in its job and dropped after it: memory holds the rows and one scenario
 /// per thread, whatever `opts.runs`.
 pub fn run_sweep(
@@ -230,7 +236,10 @@ pub fn run_sweep(
     })?;
     let n = probe.model().nq();
     drop(probe);
-    let draws = sweep_draws(opts, n);
+    let mut draws = sweep_draws(opts, n);
+    if let Some(shard) = opts.shard {
+        draws.retain(|d| shard.contains(d.run));
+    }
     let per_draw = draws
         .par_iter()
         .map(|d| {
