@@ -142,6 +142,48 @@ fn beside(dir: &Path, tag: &str) -> Result<PathBuf, OutputError> {
     )))
 }
 
+/// Whether process `pid` is running: `/proc/PID` where there is a `/proc`; elsewhere a folder
+/// counts as stale once an hour old.
+fn process_alive(pid: u32, modified: Option<std::time::SystemTime>) -> bool {
+    if Path::new("/proc/self").exists() {
+        return Path::new("/proc").join(pid.to_string()).exists();
+    }
+    modified
+        .and_then(|m| m.elapsed().ok())
+        .is_none_or(|age| age < std::time::Duration::from_secs(3600))
+}
+
+/// Removes what a killed run into `dir` left beside it: the hidden `.NAME.partial-PID-…`
+/// and `.NAME.old-PID-…` folders of processes no longer running (this process's own are
+/// left to it). Best effort: a folder that cannot be removed stays.
+pub fn remove_stale_partials(dir: &Path) {
+    let Some(name) = dir.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return;
+    };
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let Ok(entries) = std::fs::read_dir(&parent) else {
+        return;
+    };
+    let prefixes = [format!(".{name}.partial-"), format!(".{name}.old-")];
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(file) = file.to_str() else { continue };
+        let Some(rest) = prefixes.iter().find_map(|p| file.strip_prefix(p.as_str())) else {
+            continue;
+        };
+        let Some(Ok(pid)) = rest.split('-').next().map(str::parse::<u32>) else {
+            continue;
+        };
+        let modified = entry.metadata().ok().and_then(|m| m.modified().ok());
+        if pid != std::process::id() && !process_alive(pid, modified) {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+}
+
 /// Writes a run's outputs into the folder `dir`: `run.csv`, `config.toml` (the effective
 /// configuration), `summary.txt`, `summary.json`, `view.html` (the run in 3-D in a browser,
 /// [`crate::view`]), for a run that stopped early `stopped.txt` (why and when), and with
@@ -151,7 +193,8 @@ fn beside(dir: &Path, tag: &str) -> Result<PathBuf, OutputError> {
 /// place once complete, so `dir` is always either the previous complete run or the new one
 /// (never a mix, never partial). An existing `dir` is replaced only if it holds nothing but
 /// [`RUN_FILES`] and [`KEPT_FILES`] (the latter carried over); otherwise
-/// [`OutputError::NotARunFolder`].
+/// [`OutputError::NotARunFolder`]. The temporary folders a killed run left beside `dir` are
+/// removed first ([`remove_stale_partials`]).
 pub fn write_outputs(
     dir: &Path,
     scenario: &Scenario,
@@ -159,6 +202,7 @@ pub fn write_outputs(
     figures: bool,
 ) -> Result<Outputs, OutputError> {
     let replace = check_replaceable(dir)?;
+    remove_stale_partials(dir);
     let tmp = beside(dir, "partial")?;
     if let Some(parent) = tmp.parent() {
         std::fs::create_dir_all(parent).map_err(io_err(parent))?;

@@ -218,3 +218,42 @@ fn sweep_writes_csv_and_figure() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_killed_run_s_hidden_folders_are_removed_by_the_next_run() {
+    let dir = temp_dir("stale");
+    let out = dir.join("run");
+    // what a killed `simulate --out run` leaves (no process has a PID that high), one of a
+    // running process (this test), and one of another folder
+    let stale = [".run.partial-4000000000-17", ".run.old-4000000001-18"];
+    let live = format!(".run.partial-{}-19", std::process::id());
+    let other = ".runs.partial-4000000000-20";
+    for d in stale.iter().copied().chain([live.as_str(), other]) {
+        std::fs::create_dir_all(dir.join(d)).unwrap();
+        std::fs::write(dir.join(d).join("run.csv"), "t\n").unwrap();
+    }
+    let o = run(&[
+        "simulate",
+        "--duration",
+        "0.05",
+        "--no-figures",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for d in stale {
+        assert!(!dir.join(d).exists(), "{d} left behind");
+    }
+    assert!(
+        dir.join(&live).exists(),
+        "a running process's folder removed"
+    );
+    assert!(dir.join(other).exists(), "another folder's partial removed");
+    assert!(out.join("run.csv").is_file());
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".run."))
+        .collect();
+    assert_eq!(left, vec![live.clone()], "only the live partial stays");
+}
