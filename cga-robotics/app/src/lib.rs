@@ -1,4 +1,5 @@
-//! `cga-arm`: the application on top of `cga-robotics`. It writes a run's outputs
+//! `cga-arm`: the application on top of `cga-robotics`. It streams `eval`'s JSON
+//! ([`eval_stream`]), writes a run's outputs
 //! ([`outputs`]: the CSV, the effective configuration, the summary, the browser view and the
 //! figures), draws the figures and the GIF ([`plot`]) and the browser view ([`view`]), and
 //! runs the Monte-Carlo sweep ([`sweep`]), in shards on several machines if need be
@@ -7,6 +8,7 @@
 //! runner) are the library's `cga_robotics::scenario`, behind its `scenario` feature, so
 //! that other front ends (the Python bindings) share them without this crate's dependencies.
 
+pub mod eval_stream;
 pub mod outputs;
 pub mod plot;
 pub mod shard;

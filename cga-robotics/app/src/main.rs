@@ -56,6 +56,7 @@
 // does not matter.
 #![allow(clippy::result_large_err)]
 
+use cga_arm::eval_stream::{stream_eval, EvalStreamError};
 use cga_arm::outputs::{write_outputs, OutputError};
 use cga_arm::plot::PlotError;
 use cga_arm::shard::{merge_sweeps, write_shard_info, MergeError, Shard, ShardInfo, SHARD_FILE};
@@ -64,7 +65,7 @@ use cga_arm::sweep::{
 };
 use cga_arm::view::{ViewData, ViewError};
 use cga_robotics::chain::Chain;
-use cga_robotics::eval::{eval_states, parse_states, EvalError, EvalOutput, StatesParseError};
+use cga_robotics::eval::{parse_states, EvalError, StateIn, StatesParseError};
 use cga_robotics::model::{Model, ModelError};
 use cga_robotics::scenario::RobotSpec;
 use cga_robotics::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
@@ -488,23 +489,27 @@ fn read_input(path: &PathBuf, what: &'static str) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(err)
 }
 
-fn write_json<T: serde::Serialize>(value: &T, pretty: bool) -> Result<(), CliError> {
+/// `eval`'s JSON streamed into the file `path`.
+fn stream_to(
+    path: &std::path::Path,
+    model: &Model,
+    states: &[StateIn],
+    pretty: bool,
+) -> Result<Vec<String>, EvalStreamError> {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let incomplete = stream_eval(model, states, pretty, &mut out)?;
+    out.flush()?;
+    Ok(incomplete)
+}
+
+/// Copies the file `path` to standard output; a closed pipe (e.g. `| head`) is not an error.
+fn print_file(path: &std::path::Path) -> Result<(), EvalStreamError> {
+    let mut file = std::fs::File::open(path)?;
     let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
-    let written = if pretty {
-        serde_json::to_writer_pretty(&mut out, value)
-    } else {
-        serde_json::to_writer(&mut out, value)
-    };
-    let result = written
-        .map_err(std::io::Error::from)
-        .and_then(|()| writeln!(out))
-        .and_then(|()| out.flush());
-    match result {
-        Ok(()) => Ok(()),
-        // the reader went away (e.g. `| head`): nothing left to say
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(CliError::Write(e)),
+    let mut out = stdout.lock();
+    match std::io::copy(&mut file, &mut out).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
     }
 }
 
@@ -516,21 +521,32 @@ fn run_eval(args: &EvalArgs) -> Result<(), CliError> {
         name: name.clone(),
         source,
     })?;
-    let evaluated = eval_states(&model, &states).map_err(|source| CliError::Eval {
-        name: name.clone(),
-        source,
+    // streamed into a temporary file (one state in memory at a time), printed once complete:
+    // a state that fails leaves no partial JSON on standard output
+    let tmp = std::env::temp_dir().join(format!(
+        "cga-arm-eval-{}-{}.json",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ));
+    let result = stream_to(&tmp, &model, &states, args.pretty).and_then(|incomplete| {
+        print_file(&tmp)?;
+        Ok(incomplete)
+    });
+    let _ = std::fs::remove_file(&tmp);
+    let incomplete = result.map_err(|e| match e {
+        EvalStreamError::Eval(source) => CliError::Eval {
+            name: name.clone(),
+            source,
+        },
+        EvalStreamError::Io(e) => CliError::Write(e),
     })?;
     if let Some(path) = &args.view {
         let title = format!("cga-arm eval: {name}");
         ViewData::from_states(&model, states.iter().map(|s| s.q.as_slice()), &title)?
             .write(path)?;
     }
-    let states = evaluated;
-    let incomplete: Vec<String> = states
-        .iter()
-        .filter_map(|s| s.dynamics_error.clone())
-        .collect();
-    write_json(&EvalOutput { states }, args.pretty)?;
     if incomplete.is_empty() {
         Ok(())
     } else {
