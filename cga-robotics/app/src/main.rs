@@ -1,14 +1,15 @@
-//! `cga-arm`: the command-line front end of `cga-robotics`.
+//! `cga-arm`: the command-line front end of `cga-robotics` (the binary of the `cga-arm` crate).
 //!
 //! ```text
 //! cga-arm eval --urdf FILE --tool LINK [--lock NAME=VALUE]... [--lock-others]
-//!               [--gravity GX,GY,GZ] --states STATES.json [--pretty]
+//!               [--gravity GX,GY,GZ] --states STATES.json [--pretty] [--view VIEW.html]
 //! cga-arm eval --paper-arm [--gravity GX,GY,GZ] --states STATES.json
 //! cga-arm simulate [--out DIR] [--duration SECONDS] [--config FILE.toml]
 //!                  [--controller super-twisting|computed-torque] [--no-figures]
 //!                  [--lock NAME=VALUE]... [--lock-others]
 //! cga-arm sweep [--runs N] [--out DIR] [--duration SECONDS] [--seed SEED] [--config FILE.toml]
-//!               [--lock NAME=VALUE]... [--lock-others]
+//!               [--lock NAME=VALUE]... [--lock-others] [--shard K/N]
+//! cga-arm sweep merge DIR... [--out DIR]
 //! cga-arm links --urdf FILE
 //! ```
 //!
@@ -21,14 +22,19 @@
 //! `simulate` runs the closed loop (default: the paper's scenario for 10 s; see
 //! [`cga_robotics::scenario`] for the configuration) and writes `run.csv`, `config.toml` (the
 //! effective configuration: `--config DIR/config.toml` repeats the run), `summary.txt`,
-//! `summary.json` and the figures into `--out` (default `out/`), and prints the summary.
+//! `summary.json`, `view.html` (the run in 3-D, opened in any browser: [`cga_arm::view`])
+//! and the figures into `--out` (default `out/`), and prints the summary.
 //! `sweep` runs both controllers over randomised plants, disturbances and starts
-//! ([`cga_robotics::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
+//! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`; with
+//! `--shard K/N` only the K-th of N slices of the same draws (and `shard.json`), and
+//! `sweep merge` joins the shards' folders into the whole sweep's files
+//! ([`cga_arm::shard`]).
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
 //! field holding one, like the reference file `paper_arm.json`; `-` reads standard input) and
 //! prints `{"states": [...]}` with every kinematic and dynamic quantity of
-//! [`cga_robotics::eval::StateOut`]. Joint limits are ignored.
+//! [`cga_robotics::eval::StateOut`]. Joint limits are ignored. `--view FILE` also writes the
+//! states as a 3-D view, one frame per state.
 //!
 //! Every error (unreadable or malformed file, wrong vector length, bad option, a result that
 //! is not a finite number, a run too large to start) prints a message naming the file or
@@ -50,17 +56,19 @@
 // does not matter.
 #![allow(clippy::result_large_err)]
 
-use cga_robotics::chain::Chain;
-use cga_robotics::eval::{eval_states, parse_states, EvalError, EvalOutput, StatesParseError};
-use cga_robotics::model::{Model, ModelError};
-use cga_robotics::plot::PlotError;
-use cga_robotics::scenario::RobotSpec;
-use cga_robotics::scenario::{
-    write_outputs, ConfigError, ControllerKind, OutputError, Scenario, ScenarioConfig,
-};
-use cga_robotics::sweep::{
+use cga_arm::eval_stream::{stream_eval, EvalStreamError};
+use cga_arm::outputs::{write_outputs, OutputError};
+use cga_arm::plot::PlotError;
+use cga_arm::shard::{merge_sweeps, write_shard_info, MergeError, Shard, ShardInfo, SHARD_FILE};
+use cga_arm::sweep::{
     run_sweep, sweep_table, write_sweep_csv, write_sweep_plot, SweepError, SweepOptions,
 };
+use cga_arm::view::{ViewData, ViewError};
+use cga_robotics::chain::Chain;
+use cga_robotics::eval::{parse_states, EvalError, StateIn, StatesParseError};
+use cga_robotics::model::{Model, ModelError};
+use cga_robotics::scenario::RobotSpec;
+use cga_robotics::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
 use cga_robotics::urdf::{link_tree, render_link_tree, UrdfError, UrdfOptions};
 use clap::{ArgGroup, Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -210,7 +218,15 @@ struct SimulateArgs {
 
 /// `sweep` options.
 #[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
 struct SweepArgs {
+    /// `sweep merge`: join shards instead of running.
+    #[command(subcommand)]
+    action: Option<SweepAction>,
+    /// Run only shard K of N: the draws i with i mod N = K − 1 (K from 1), writing their
+    /// sweep.csv and shard.json; `sweep merge` joins the N folders.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
     /// Number of randomised draws (each runs both controllers).
     #[arg(long, value_name = "N", default_value_t = 32)]
     runs: usize,
@@ -233,6 +249,26 @@ struct SweepArgs {
     config: Option<PathBuf>,
     #[command(flatten)]
     locks: LockArgs,
+}
+
+/// What `sweep` does besides running.
+#[derive(Debug, Subcommand)]
+enum SweepAction {
+    /// Join the sweep.csv of shards (`sweep --shard K/N` folders) into the table and the
+    /// figures one run of all the draws gives; the merged sweep.csv is byte for byte the one
+    /// of that single run.
+    Merge(MergeArgs),
+}
+
+/// `sweep merge` options.
+#[derive(Debug, Args)]
+struct MergeArgs {
+    /// The shards' folders.
+    #[arg(required = true, value_name = "DIR")]
+    dirs: Vec<PathBuf>,
+    /// Output folder for sweep.csv, sweep.png and sweep.svg (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
 }
 
 /// Which robot: a URDF chain or the paper's built-in arm.
@@ -268,6 +304,10 @@ struct EvalArgs {
     /// Indent the output.
     #[arg(long)]
     pretty: bool,
+    /// Also write the states as a 3-D view (one self-contained HTML page, one frame per
+    /// state) to this file.
+    #[arg(long, value_name = "VIEW.html")]
+    view: Option<PathBuf>,
 }
 
 /// A parsed `--gravity` value.
@@ -363,9 +403,15 @@ enum CliError {
     /// The sweep failed.
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// The shards could not be merged, or a shard's record written.
+    #[error(transparent)]
+    Merge(#[from] MergeError),
     /// The sweep figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// The `eval --view` page could not be written.
+    #[error("--view: {0}")]
+    View(#[from] ViewError),
     /// A bad `sweep` option.
     #[error("--{option} {message}")]
     Option {
@@ -443,23 +489,27 @@ fn read_input(path: &PathBuf, what: &'static str) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(err)
 }
 
-fn write_json<T: serde::Serialize>(value: &T, pretty: bool) -> Result<(), CliError> {
+/// `eval`'s JSON streamed into the file `path`.
+fn stream_to(
+    path: &std::path::Path,
+    model: &Model,
+    states: &[StateIn],
+    pretty: bool,
+) -> Result<Vec<String>, EvalStreamError> {
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let incomplete = stream_eval(model, states, pretty, &mut out)?;
+    out.flush()?;
+    Ok(incomplete)
+}
+
+/// Copies the file `path` to standard output; a closed pipe (e.g. `| head`) is not an error.
+fn print_file(path: &std::path::Path) -> Result<(), EvalStreamError> {
+    let mut file = std::fs::File::open(path)?;
     let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
-    let written = if pretty {
-        serde_json::to_writer_pretty(&mut out, value)
-    } else {
-        serde_json::to_writer(&mut out, value)
-    };
-    let result = written
-        .map_err(std::io::Error::from)
-        .and_then(|()| writeln!(out))
-        .and_then(|()| out.flush());
-    match result {
-        Ok(()) => Ok(()),
-        // the reader went away (e.g. `| head`): nothing left to say
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(CliError::Write(e)),
+    let mut out = stdout.lock();
+    match std::io::copy(&mut file, &mut out).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
     }
 }
 
@@ -471,15 +521,32 @@ fn run_eval(args: &EvalArgs) -> Result<(), CliError> {
         name: name.clone(),
         source,
     })?;
-    let states = eval_states(&model, &states).map_err(|source| CliError::Eval {
-        name: name.clone(),
-        source,
+    // streamed into a temporary file (one state in memory at a time), printed once complete:
+    // a state that fails leaves no partial JSON on standard output
+    let tmp = std::env::temp_dir().join(format!(
+        "cga-arm-eval-{}-{}.json",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ));
+    let result = stream_to(&tmp, &model, &states, args.pretty).and_then(|incomplete| {
+        print_file(&tmp)?;
+        Ok(incomplete)
+    });
+    let _ = std::fs::remove_file(&tmp);
+    let incomplete = result.map_err(|e| match e {
+        EvalStreamError::Eval(source) => CliError::Eval {
+            name: name.clone(),
+            source,
+        },
+        EvalStreamError::Io(e) => CliError::Write(e),
     })?;
-    let incomplete: Vec<String> = states
-        .iter()
-        .filter_map(|s| s.dynamics_error.clone())
-        .collect();
-    write_json(&EvalOutput { states }, args.pretty)?;
+    if let Some(path) = &args.view {
+        let title = format!("cga-arm eval: {name}");
+        ViewData::from_states(&model, states.iter().map(|s| s.q.as_slice()), &title)?
+            .write(path)?;
+    }
     if incomplete.is_empty() {
         Ok(())
     } else {
@@ -588,7 +655,34 @@ fn progress_interval() -> Duration {
         .map_or(Duration::from_secs(5), Duration::from_secs_f64)
 }
 
+fn run_merge(args: &MergeArgs) -> Result<(), CliError> {
+    let start = Instant::now();
+    let rows = merge_sweeps(&args.dirs)?;
+    std::fs::create_dir_all(&args.out).map_err(|source| CliError::CreateDir {
+        path: args.out.clone(),
+        source,
+    })?;
+    let csv = args.out.join("sweep.csv");
+    write_sweep_csv(&csv, &rows)?;
+    let figs = write_sweep_plot(&args.out, &rows)?;
+    print_text(&format!(
+        "{}{} simulations from {} shard folders merged in {:.1} s; wrote {} and {}\n",
+        sweep_table(&rows),
+        rows.len(),
+        args.dirs.len(),
+        start.elapsed().as_secs_f64(),
+        csv.display(),
+        figs.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
+}
+
 fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
+    if let Some(SweepAction::Merge(merge)) = &args.action {
+        return run_merge(merge);
+    }
     let mut base = match &args.config {
         Some(path) => ScenarioConfig::from_file(path)?,
         None => ScenarioConfig::default(),
@@ -620,15 +714,23 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
         duration: args.duration,
         seed: args.seed,
         base,
+        shard: args.shard,
         ..SweepOptions::default()
     };
-    let total = 2 * args.runs as u64;
+    let draws = match args.shard {
+        Some(s) => (0..args.runs).filter(|&i| s.contains(i)).count(),
+        None => args.runs,
+    };
+    let total = (ControllerKind::ALL.len() * draws) as u64;
     let terminal = std::io::stderr().is_terminal();
     let lines = ProgressLines::new(total, progress_interval());
     if !terminal {
         eprintln!(
-            "sweep: {} draws × {} controllers of {} s each",
-            args.runs,
+            "sweep: {draws} draws{} × {} controllers of {} s each",
+            args.shard.map_or(String::new(), |s| format!(
+                " (shard {s} of {} draws)",
+                args.runs
+            )),
             ControllerKind::ALL.len(),
             args.duration
         );
@@ -661,6 +763,28 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
     let csv = args.out.join("sweep.csv");
     write_sweep_csv(&csv, &rows)?;
     let figs = write_sweep_plot(&args.out, &rows)?;
+    match args.shard {
+        Some(s) => write_shard_info(
+            &args.out,
+            &ShardInfo {
+                shard: s.index(),
+                of: s.count(),
+                runs: args.runs,
+                seed: args.seed,
+                duration: args.duration,
+            },
+        )?,
+        // a whole sweep: an earlier shard's record no longer describes the folder
+        None => match std::fs::remove_file(args.out.join(SHARD_FILE)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(CliError::CreateDir {
+                    path: args.out.join(SHARD_FILE),
+                    source: e,
+                })
+            }
+            _ => {}
+        },
+    }
     print_text(&format!(
         "{}{} simulations of {} s in {:.1} s of wall time; wrote {} and {}\n",
         sweep_table(&rows),

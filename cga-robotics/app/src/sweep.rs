@@ -14,13 +14,15 @@
 //! a [`SweepRow`]: the parameters, RMS and max position and orientation errors for `t ≥ 2 s`,
 //! the peak torque and whether the run diverged. [`write_sweep_csv`] and [`write_sweep_plot`]
 //! write `sweep.csv` (read back by [`read_sweep_csv`]) and `sweep.png` / `sweep.svg`;
-//! [`sweep_table`] is the printed summary.
+//! [`sweep_table`] is the printed summary. [`crate::shard`] splits a sweep into shards for
+//! several machines and merges their tables.
 
-use crate::app::plot::PlotError;
-use crate::record::RunRecord;
-use crate::rng::Rng;
-use crate::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
-use crate::simulation::DisturbanceKind;
+use crate::plot::PlotError;
+use crate::shard::Shard;
+use cga_robotics::record::RunRecord;
+use cga_robotics::rng::Rng;
+use cga_robotics::scenario::{ConfigError, ControllerKind, Scenario, ScenarioConfig};
+use cga_robotics::simulation::DisturbanceKind;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -101,6 +103,8 @@ pub struct SweepOptions {
     pub base: ScenarioConfig,
     /// The ranges.
     pub ranges: SweepRanges,
+    /// Only the draws of this shard (`None`: all of them); see [`crate::shard`].
+    pub shard: Option<Shard>,
 }
 
 impl Default for SweepOptions {
@@ -111,6 +115,7 @@ impl Default for SweepOptions {
             seed: 1,
             base: ScenarioConfig::default(),
             ranges: SweepRanges::default(),
+            shard: None,
         }
     }
 }
@@ -212,8 +217,9 @@ fn row_of(draw: &SweepDraw, controller: ControllerKind, rec: &RunRecord) -> Swee
     }
 }
 
-/// Runs every draw with both controllers, in parallel; `progress` is called after each
-/// simulation (from any thread). Rows come in draw order, super-twisting first. Each draw's
+/// Runs every draw (or every draw of `opts.shard`) with both controllers, in parallel;
+/// `progress` is called after each simulation (from any thread). Rows come in draw order,
+/// super-twisting first. Each draw's
 /// scenario is built in its job and dropped after it: memory holds the rows and one scenario
 /// per thread, whatever `opts.runs`.
 pub fn run_sweep(
@@ -230,7 +236,10 @@ pub fn run_sweep(
     })?;
     let n = probe.model().nq();
     drop(probe);
-    let draws = sweep_draws(opts, n);
+    let mut draws = sweep_draws(opts, n);
+    if let Some(shard) = opts.shard {
+        draws.retain(|d| shard.contains(d.run));
+    }
     let per_draw = draws
         .par_iter()
         .map(|d| {
@@ -285,7 +294,7 @@ pub fn write_sweep_csv(path: &Path, rows: &[SweepRow]) -> Result<(), SweepError>
         path: path.to_path_buf(),
         source,
     };
-    crate::app::write_atomically(
+    crate::write_atomically(
         path,
         |tmp| write_rows(tmp, rows).map_err(err),
         |e| err(e.into()),
@@ -520,10 +529,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-const FONT: &str = crate::app::plot::FONT;
+const FONT: &str = crate::plot::FONT;
 
 fn ensure_font() -> Result<(), PlotError> {
-    crate::app::plot::glyph_font().map(|_| ())
+    crate::plot::glyph_font().map(|_| ())
 }
 
 /// A tick label with at most 3 significant digits, plain decimal from 1e-3 to 1e4.
@@ -702,7 +711,7 @@ pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, P
         }
     };
     let png = dir.join("sweep.png");
-    crate::app::write_atomically(
+    crate::write_atomically(
         &png,
         |tmp| {
             let root = BitMapBackend::new(tmp, (w, h)).into_drawing_area();
@@ -711,7 +720,7 @@ pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, P
         io_err(&png),
     )?;
     let svg = dir.join("sweep.svg");
-    crate::app::write_atomically(
+    crate::write_atomically(
         &svg,
         |tmp| {
             let root = SVGBackend::new(tmp, (w, h)).into_drawing_area();
