@@ -56,7 +56,8 @@ class ScenarioError(Error):
     """A simulation scenario is invalid (the message names the file and the field)."""
 
 class Model:
-    """The kinematic and dynamic model of a serial arm, from a URDF or the paper's 5-DOF arm.
+    """The kinematic and dynamic model of a robot (a kinematic tree, or the serial chain to a
+    tool), from a URDF or the paper's 5-DOF arm. A model pickles.
 
     Single-state calls reuse one workspace; stacked calls run on rayon's threads (set
     ``RAYON_NUM_THREADS`` to limit them), one workspace per thread, without the GIL.
@@ -65,13 +66,17 @@ class Model:
     @staticmethod
     def from_urdf(
         path: StrPath,
-        tool: str,
+        tool: Optional[str] = None,
         gravity: Optional[ArrayLike] = None,
         lock: Optional[Mapping[str, float]] = None,
         lock_others: bool = False,
         root: Optional[str] = None,
     ) -> "Model":
-        """The chain of a URDF file from its root link (or ``root``) to the link ``tool``.
+        """Without ``tool``: the whole tree of a URDF file (every movable joint a coordinate,
+        depth-first from the root; fixed links merged into their body; every link and joint a
+        named frame). With ``tool``: the chain from its root link (or ``root``) to the link
+        ``tool``, for the serial methods (``tool_pose``, ``jacobian``,
+        ``inverse_kinematics``).
 
         ``gravity``: m/s², world frame, default ``(0, 0, -9.81)``. ``lock``: joint name →
         position (rad or m) at which the joint is held fixed (a gripper finger, or a joint
@@ -91,7 +96,7 @@ class Model:
         """The robot's name."""
     @property
     def joint_names(self) -> list[str]:
-        """The joint names, base to tool."""
+        """The names of the coordinates, the order of ``q`` (mimic joints follow theirs)."""
     @property
     def tool_name(self) -> str:
         """The tool link's name."""
@@ -118,9 +123,46 @@ class Model:
     def gravity(self, q: ArrayLike) -> Array:
         """The generalised gravity ``g(q)``: the joint torques (forces) that hold the arm at
         ``q``, ``(nq,)`` or ``(N, nq)``."""
-    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
-        """Inverse dynamics ``tau = M(q) qdd + C(q, qd) qd + g(q)`` (recursive
-        Newton-Euler), ``(nq,)`` or ``(N, nq)``."""
+    def rnea(
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        qdd: ArrayLike,
+        f_ext: Optional[Mapping[str, ArrayLike]] = None,
+    ) -> Array:
+        """Inverse dynamics ``tau = M(q) qdd + C(q, qd) qd + g(q) - sum J_i^T f_i`` (recursive
+        Newton-Euler), ``(nq,)`` or ``(N, nq)``. ``f_ext``: ``{"link": [fx, fy, fz, tx, ty,
+        tz]}``, the wrench the environment applies to the link, in the link's frame (the
+        torque about its origin; Pinocchio's sign)."""
+    def aba(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        tau: ArrayLike,
+        f_ext: Optional[Mapping[str, ArrayLike]] = None,
+    ) -> Array:
+        """Forward dynamics by the articulated-body algorithm, ``(nv,)`` or ``(N, nv)``;
+        ``f_ext`` as for ``rnea``. Raises ``DynamicsError`` if the mass matrix is singular."""
+    def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> Array:
+        """``h(q, v) = C(q, v) v + g(q)``, ``(nv,)`` or ``(N, nv)``."""
+    def frame_pose(self, q: ArrayLike, name: str) -> Array:
+        """The pose of the frame ``name`` (a URDF link or joint) in the world, ``(4, 4)`` or
+        ``(N, 4, 4)``. Raises ``ValueError`` for an unknown frame."""
+    def frame_jacobian(
+        self, q: ArrayLike, name: str, reference: str = "local_world_aligned"
+    ) -> Array:
+        """The Jacobian of the frame ``name``, ``(6, nv)`` or ``(N, 6, nv)``, rows [linear;
+        angular], in ``"world"``, ``"local"`` or ``"local_world_aligned"`` (Pinocchio's)."""
+    def center_of_mass(self, q: ArrayLike) -> Array:
+        """The centre of mass of the moving bodies (m, world), ``(3,)`` or ``(N, 3)``."""
+    def com_jacobian(self, q: ArrayLike) -> Array:
+        """The Jacobian of the centre of mass, world axes, ``(3, nv)`` or ``(N, 3, nv)``."""
+    @property
+    def nv(self) -> int:
+        """The size of the velocity vector (``nq`` on a fixed base)."""
+    @property
+    def frame_names(self) -> list[str]:
+        """The names of the frames: every URDF link and joint."""
     def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
         """Forward dynamics ``qdd = M(q)^-1 (tau - C(q, qd) qd - g(q))``, ``(nq,)`` or
         ``(N, nq)``. Raises ``DynamicsError`` if the mass matrix is singular."""

@@ -416,3 +416,37 @@ fn a_serial_chain_is_the_tree_whose_parents_are_the_previous_joints() {
         0.0
     );
 }
+
+/// A URDF of `n` links: a binary tree of revolute joints, each link with an inertial.
+fn big_urdf(n: usize) -> String {
+    let mut s = String::with_capacity(n * 100);
+    s.push_str("<robot name=\"big\">\n<link name=\"l0\"/>\n");
+    for i in 1..n {
+        s.push_str(&format!(
+            "<link name=\"l{i}\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1e-3\" ixy=\"0\" ixz=\"0\" iyy=\"1e-3\" iyz=\"0\" izz=\"1e-3\"/></inertial></link>\n\
+             <joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/><origin xyz=\"0 0 0.01\"/><axis xyz=\"0 1 0\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n",
+            (i - 1) / 2
+        ));
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
+#[test]
+fn a_large_tree_imports_in_linear_time() {
+    // the link count doubles: a linear import takes about twice the time (a quadratic one
+    // four times); the larger is 110 000 links, about 40 MB of XML
+    let time = |n: usize| {
+        let xml = big_urdf(n);
+        let t = std::time::Instant::now();
+        let chain = Chain::from_urdf_tree_str(&xml, None, &UrdfOptions::default()).unwrap();
+        let dt = t.elapsed().as_secs_f64();
+        assert_eq!(chain.joints.len(), n - 1);
+        assert!(chain.parent(n - 2).is_some());
+        dt
+    };
+    let small = time(55_000);
+    let large = time(110_000);
+    eprintln!("55 000 links: {small:.3} s, 110 000 links: {large:.3} s");
+    assert!(large < 3.5 * small + 0.05, "{small} s then {large} s: not linear");
+}

@@ -186,15 +186,18 @@ fn gravity_arg(g: &Bound<'_, PyAny>) -> PyResult<Vector3<f64>> {
 #[pyclass(frozen, module = "cga_robotics", name = "Model")]
 pub struct PyModel {
     model: Model,
+    /// The description the model was built from (what a pickle carries).
+    chain: Chain,
     /// The workspace of single-state calls (a fresh one is made if it is busy).
     scratch: Mutex<Data>,
 }
 
 impl PyModel {
-    fn new(model: Model) -> Self {
+    fn new(model: Model, chain: Chain) -> Self {
         let data = Data::new(&model);
         PyModel {
             model,
+            chain,
             scratch: Mutex::new(data),
         }
     }
@@ -432,7 +435,27 @@ impl PyModel {
             })
             .map_err(urdf_error)?;
         let model = Model::from_chain(&chain, gravity).map_err(model_error)?;
-        Ok(PyModel::new(model))
+        Ok(PyModel::new(model, chain))
+    }
+
+    /// The model of a description written by ``__reduce__`` (pickling): the chain as JSON
+    /// and gravity.
+    #[staticmethod]
+    fn _from_json(json: &str, gravity: [f64; 3]) -> PyResult<Self> {
+        let chain: Chain = serde_json::from_str(json)
+            .map_err(|e| PyValueError::new_err(format!("not a cga_robotics model: {e}")))?;
+        let model = Model::from_chain(&chain, Vector3::from(gravity)).map_err(model_error)?;
+        Ok(PyModel::new(model, chain))
+    }
+
+    /// Pickle support: the model is rebuilt from its description (the whole chain or tree,
+    /// locked joints resolved) and gravity, so it can be shipped to worker processes.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let json = serde_json::to_string(&self.chain)
+            .map_err(|e| PyValueError::new_err(format!("cannot serialise the model: {e}")))?;
+        let g = self.model.gravity();
+        let ctor = py.get_type::<PyModel>().getattr("_from_json")?;
+        (ctor, (json, [g.x, g.y, g.z])).into_pyobject(py).map(|t| t.into_any())
     }
 
     /// The paper's 5-DOF arm (e2 up; gravity (0, -9.81, 0) m/s² unless given).
@@ -443,7 +466,7 @@ impl PyModel {
         if let Some(g) = gravity {
             model.set_gravity(gravity_arg(g)?);
         }
-        Ok(PyModel::new(model))
+        Ok(PyModel::new(model, Chain::paper_arm()))
     }
 
     /// The number of joints (degrees of freedom).

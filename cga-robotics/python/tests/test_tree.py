@@ -3,8 +3,7 @@ against Pinocchio, joint order matched by name: frame placements, frame Jacobian
 references, the mass matrix, RNEA and ABA with and without external wrenches, gravity, the
 nonlinear effects, the Coriolis matrix, the centre of mass and its Jacobian.
 
-Pinocchio's model is built with ``mimic=True``, so that its mimic joints follow their leaders
-as ours do (its velocity vector then holds the independent joints only).
+Mimic joints: see ``Pair``.
 """
 
 from pathlib import Path
@@ -17,20 +16,20 @@ import cga_robotics as cr
 
 from conftest import assert_close
 
-erd = pytest.importorskip("example_robot_data")
-
 GRAVITY = (0.0, 0.0, -9.81)
 TOL = 1e-9
 
 
 def robots_dir():
-    """The URDF folder that the example-robot-data wheel installs."""
-    for base in map(Path, pin.__path__ + [p for p in __import__("sys").path if p]):
-        for parent in [base, *base.parents][:6]:
-            d = parent / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-            if d.is_dir():
-                return d
-    pytest.skip("example-robot-data's robots folder not found")
+    """The URDF folder that the example-robot-data wheel (PyPI) installs under site-packages."""
+    import site
+    import sys
+
+    for base in [*site.getsitepackages(), *sys.path]:
+        d = Path(base) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+        if d.is_dir():
+            return d
+    raise RuntimeError("example-robot-data is not installed (pip install example-robot-data)")
 
 
 ROBOTS = {
@@ -40,33 +39,65 @@ ROBOTS = {
 }
 
 
+def mimic_tags(path):
+    """joint -> (leader, multiplier, offset) of the URDF's <mimic> tags (read with the
+    standard library, not by the code under test)."""
+    import xml.etree.ElementTree as ET
+
+    out = {}
+    for j in ET.parse(path).getroot().iter("joint"):
+        m = j.find("mimic")
+        if m is not None and j.get("type") != "fixed":
+            out[j.get("name")] = (
+                m.get("joint"),
+                float(m.get("multiplier", 1.0)),
+                float(m.get("offset", 0.0)),
+            )
+    return out
+
+
 class Pair:
-    """Our whole-tree model and Pinocchio's of the same URDF, and the index maps."""
+    """Our whole-tree model and Pinocchio's of the same URDF.
+
+    Pinocchio's model keeps every joint a coordinate (its mimic support does not cover these
+    robots' algorithms); ours has the mimic joints follow their leaders. The map between them,
+    ``q_pin = S q + c``, is read from the URDF here, and Pinocchio's results are reduced by the
+    chain rule (``M = Sᵀ M_pin S``, ``τ = Sᵀ τ_pin``, ``J = J_pin S``, ``C = Sᵀ C_pin S``,
+    ``q̈ = (Sᵀ M_pin S)⁻¹ (τ − Sᵀ h_pin)``). Without mimic joints ``S`` is a permutation.
+    """
 
     def __init__(self, rel):
         path = robots_dir() / rel
         self.ours = cr.Model.from_urdf(path, gravity=GRAVITY)
-        self.pm = pin.buildModelFromUrdf(str(path), mimic=True)
+        self.pm = pin.buildModelFromUrdf(str(path))
         self.pm.gravity = pin.Motion(np.array([*GRAVITY, 0, 0, 0]))
         self.pd = self.pm.createData()
-        # our coordinate i is Pinocchio's velocity index idx[i]
-        self.idx = np.array([self.pm.joints[self.pm.getJointId(n)].idx_v for n in self.ours.joint_names])
-        assert self.ours.nv == self.pm.nv, (self.ours.nv, self.pm.nv)
-        assert sorted(self.idx) == list(range(self.pm.nv))
+        coord = {n: i for i, n in enumerate(self.ours.joint_names)}
+        mimic = mimic_tags(path)
+        self.S = np.zeros((self.pm.nv, self.ours.nv))
+        self.c = np.zeros(self.pm.nv)
+        for jid in range(1, self.pm.njoints):
+            name = self.pm.names[jid]
+            k = self.pm.joints[jid].idx_v
+            if name in mimic:
+                leader, mult, off = mimic[name]
+                self.S[k, coord[leader]] = mult
+                self.c[k] = off
+            else:
+                self.S[k, coord[name]] = 1.0
+        assert np.count_nonzero(self.S) == self.pm.nv
 
     def to_pin_v(self, x):
-        out = np.zeros(self.pm.nv)
-        out[self.idx] = x
-        return out
+        return self.S @ x
 
     def to_pin_q(self, q):
-        return pin.integrate(self.pm, pin.neutral(self.pm), self.to_pin_v(q))
+        return pin.integrate(self.pm, pin.neutral(self.pm), self.S @ q + self.c)
 
-    def from_pin_v(self, x):
-        return np.asarray(x)[..., self.idx]
+    def reduce_v(self, x):
+        return self.S.T @ np.asarray(x)
 
-    def from_pin_matrix(self, m):
-        return np.asarray(m)[np.ix_(self.idx, self.idx)]
+    def reduce_matrix(self, m):
+        return self.S.T @ np.asarray(m) @ self.S
 
     def states(self, n, seed):
         rng = np.random.default_rng(seed)
@@ -87,7 +118,8 @@ class Pair:
         return [f.name for f in self.pm.frames if f.type == pin.FrameType.BODY and f.name in ours]
 
     def body_links(self):
-        """Links that are the child of a movable joint (Pinocchio's joint frames)."""
+        """(Pinocchio joint, link) for the links that are the child of a movable joint and
+        whose frame is the joint's."""
         names = set(self.ours.frame_names)
         out = []
         for jid in range(1, self.pm.njoints):
@@ -124,7 +156,7 @@ def test_frames_and_jacobians(pair):
             ]:
                 j_pin = pin.getFrameJacobian(pair.pm, pair.pd, fid, pref)
                 j = pair.ours.frame_jacobian(q, name, reference=ref)
-                assert_close(j, j_pin[:, pair.idx], TOL, f"{name} {ref}")
+                assert_close(j, j_pin @ pair.S, TOL, f"{name} {ref}")
 
 
 def test_dynamics(pair):
@@ -133,22 +165,22 @@ def test_dynamics(pair):
         pq, pv, pa = pair.to_pin_q(q), pair.to_pin_v(v), pair.to_pin_v(a)
         m_pin = pin.crba(pm, pd, pq)
         m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T
-        assert_close(pair.ours.mass_matrix(q), pair.from_pin_matrix(m_pin), TOL, "M")
-        assert_close(pair.ours.rnea(q, v, a), pair.from_pin_v(pin.rnea(pm, pd, pq, pv, pa)), TOL, "rnea")
+        assert_close(pair.ours.mass_matrix(q), pair.reduce_matrix(m_pin), TOL, "M")
+        assert_close(pair.ours.rnea(q, v, a), pair.reduce_v(pin.rnea(pm, pd, pq, pv, pa)), TOL, "rnea")
+        h = pair.reduce_v(pin.nonLinearEffects(pm, pd, pq, pv))
+        assert_close(pair.ours.nonlinear_effects(q, v), h, TOL, "h")
         tau = pair.ours.rnea(q, v, a)
-        assert_close(pair.ours.aba(q, v, tau), pair.from_pin_v(pin.aba(pm, pd, pq, pv, pair.to_pin_v(tau))), 1e-8, "aba")
-        assert_close(pair.ours.gravity(q), pair.from_pin_v(pin.computeGeneralizedGravity(pm, pd, pq)), TOL, "g")
-        assert_close(
-            pair.ours.nonlinear_effects(q, v), pair.from_pin_v(pin.nonLinearEffects(pm, pd, pq, pv)), TOL, "h"
-        )
+        qdd = np.linalg.solve(pair.reduce_matrix(m_pin), tau - h)
+        assert_close(pair.ours.aba(q, v, tau), qdd, 1e-8, "aba")
+        assert_close(pair.ours.gravity(q), pair.reduce_v(pin.computeGeneralizedGravity(pm, pd, pq)), TOL, "g")
         assert_close(
             pair.ours.coriolis_matrix(q, v),
-            pair.from_pin_matrix(pin.computeCoriolisMatrix(pm, pd, pq, pv)),
+            pair.reduce_matrix(pin.computeCoriolisMatrix(pm, pd, pq, pv)),
             TOL,
             "C",
         )
         assert_close(pair.ours.center_of_mass(q), pin.centerOfMass(pm, pd, pq), TOL, "com")
-        assert_close(pair.ours.com_jacobian(q), pin.jacobianCenterOfMass(pm, pd, pq)[:, pair.idx], TOL, "Jcom")
+        assert_close(pair.ours.com_jacobian(q), pin.jacobianCenterOfMass(pm, pd, pq) @ pair.S, TOL, "Jcom")
 
 
 def test_external_wrenches(pair):
@@ -164,9 +196,12 @@ def test_external_wrenches(pair):
         pq, pv, pa = pair.to_pin_q(q), pair.to_pin_v(v), pair.to_pin_v(a)
         tau_pin = pin.rnea(pm, pd, pq, pv, pa, fext)
         tau = pair.ours.rnea(q, v, a, f_ext=f_ext)
-        assert_close(tau, pair.from_pin_v(tau_pin), TOL, "rnea f_ext")
-        qdd_pin = pin.aba(pm, pd, pq, pv, pair.to_pin_v(tau), fext)
-        assert_close(pair.ours.aba(q, v, tau, f_ext=f_ext), pair.from_pin_v(qdd_pin), 1e-8, "aba f_ext")
+        assert_close(tau, pair.reduce_v(tau_pin), TOL, "rnea f_ext")
+        m = pin.crba(pm, pd, pq)
+        m = np.triu(m) + np.triu(m, 1).T
+        h_f = pair.reduce_v(pin.rnea(pm, pd, pq, pv, np.zeros(pm.nv), fext))
+        qdd = np.linalg.solve(pair.reduce_matrix(m), tau - h_f)
+        assert_close(pair.ours.aba(q, v, tau, f_ext=f_ext), qdd, 1e-8, "aba f_ext")
 
 
 def test_stacked_tree_calls_match_single_calls(pair):
@@ -184,3 +219,16 @@ def test_unknown_frame_is_a_value_error(pair):
         pair.ours.frame_pose(np.zeros(pair.ours.nv), "nope")
     with pytest.raises(ValueError, match="reference"):
         pair.ours.frame_jacobian(np.zeros(pair.ours.nv), pair.link_frames()[0], reference="body")
+
+
+def test_a_model_pickles(pair):
+    import pickle
+
+    back = pickle.loads(pickle.dumps(pair.ours))
+    q = next(pair.states(1, 6))[0]
+    assert back.joint_names == pair.ours.joint_names
+    assert back.frame_names == pair.ours.frame_names
+    # the description's unit quaternions are normalised again on reading: rounding only
+    assert_close(back.mass_matrix(q), pair.ours.mass_matrix(q), 1e-14, "pickled M")
+    assert_close(back.gravity(q), pair.ours.gravity(q), 1e-14, "pickled g")
+    assert_close(back.frame_pose(q, pair.link_frames()[-1]), pair.ours.frame_pose(q, pair.link_frames()[-1]), 1e-14, "pickled pose")
