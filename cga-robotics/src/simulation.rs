@@ -27,7 +27,7 @@ use crate::control::{pose_errors, pose_of, Controller, POSITION_SCALE};
 use crate::forward_dynamics::{forward_dynamics, forward_dynamics_from_kinematics, DynamicsError};
 use crate::forward_kinematics::forward_kinematics;
 use crate::model::{Data, Model, ModelError};
-use crate::record::{RunRecord, Sample};
+use crate::record::{RunRecord, SampleRef};
 use crate::rng::Rng;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -577,6 +577,13 @@ fn step_plant(
 /// the kinematics in `data`).
 pub fn skeleton_cm(model: &Model, data: &Data) -> Vec<[f64; 3]> {
     let mut pts = Vec::with_capacity(model.nq() + 2);
+    skeleton_cm_into(model, data, &mut pts);
+    pts
+}
+
+/// [`skeleton_cm`] into `pts` (cleared first), reusing its allocation.
+pub fn skeleton_cm_into(model: &Model, data: &Data, pts: &mut Vec<[f64; 3]>) {
+    pts.clear();
     pts.push([0.0, 0.0, 0.0]);
     for j in 0..model.nq() {
         let a = crate::forward_kinematics::motor_action(&data.placements()[j]);
@@ -589,7 +596,6 @@ pub fn skeleton_cm(model: &Model, data: &Data) -> Vec<[f64; 3]> {
     }
     let x = data.tool_position() * POSITION_SCALE;
     pts.push([x.x, x.y, x.z]);
-    pts
 }
 
 fn first_non_finite(v: &[f64]) -> Option<usize> {
@@ -645,6 +651,7 @@ pub fn simulate(
 
     let mut record = RunRecord::with_capacity(n, steps + 1);
     record.limits = Some(plant_model.position_limits().to_vec());
+    let mut skeleton: Vec<[f64; 3]> = Vec::with_capacity(plant_model.njoints() + 2);
     let mut plant = Plant {
         model: plant_model,
         data: Data::new(plant_model),
@@ -696,24 +703,24 @@ pub fn simulate(
         let info = controller.info();
         let (e_pos, e_ang) = pose_errors(&pose, &info.pose_ref);
         let pr = info.pose_ref;
-        record.push(Sample {
+        skeleton.clear();
+        if opts.record_skeleton {
+            skeleton_cm_into(plant_model, fk, &mut skeleton);
+        }
+        record.push_ref(SampleRef {
             t,
-            q: q.clone(),
-            qd: qd.clone(),
-            tau: tau.clone(),
+            q: &q,
+            qd: &qd,
+            tau: &tau,
             pos: [pose[0], pose[1], pose[2]],
             dir: [pose[3], pose[4], pose[5]],
             pos_ref: [pr[0], pr[1], pr[2]],
             dir_ref: [pr[3], pr[4], pr[5]],
             e_pos,
             e_ang,
-            s: controller.sliding_variable().to_vec(),
-            mu: controller.integral_state().to_vec(),
-            skeleton: if opts.record_skeleton {
-                skeleton_cm(plant_model, fk)
-            } else {
-                Vec::new()
-            },
+            s: controller.sliding_variable(),
+            mu: controller.integral_state(),
+            skeleton: &skeleton,
         });
         if k == steps {
             break;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use cga_arm::plot::{write_figures, PlotError};
-use cga_robotics::record::{csv_header, RecordError, RunRecord, Sample};
+use cga_robotics::record::{csv_header, RecordError, Rows, RunRecord, Sample};
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -182,8 +182,8 @@ fn assert_same_csv_content(a: &RunRecord, b: &RunRecord) {
     fn bits3(v: &[[f64; 3]]) -> Vec<u64> {
         v.iter().flatten().map(|&x| key(x)).collect()
     }
-    fn bitsn(v: &[Vec<f64>]) -> Vec<Vec<u64>> {
-        v.iter().map(|r| bits(r)).collect()
+    fn bitsn(v: &Rows<f64>) -> Vec<Vec<u64>> {
+        v.iter().map(bits).collect()
     }
     assert_eq!(a.joints, b.joints);
     assert_eq!(bits(&a.t), bits(&b.t), "t");
@@ -234,8 +234,9 @@ fn push_len_and_validate() {
     assert!(matches!(err, RecordError::Inconsistent(_)));
     assert!(err.to_string().contains("e_ang"), "{err}");
 
+    // rows of the wrong width
     let mut bad = rec.clone();
-    bad.tau[4].push(1.0);
+    bad.tau = Rows::from_rows(rec.joints + 1, &vec![vec![0.0; rec.joints + 1]; rec.len()]).unwrap();
     assert!(bad.validate().unwrap_err().to_string().contains("tau"));
 }
 

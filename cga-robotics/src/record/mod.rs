@@ -77,19 +77,72 @@ pub struct Sample {
     pub skeleton: Vec<[f64; 3]>,
 }
 
-/// Everything recorded during one run, one entry per controller step.
+/// One instant of a run, borrowed: [`RunRecord::push_ref`] copies it in without allocating.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleRef<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// Joint positions (rad), `joints` entries.
+    pub q: &'a [f64],
+    /// Joint rates (rad/s), `joints` entries.
+    pub qd: &'a [f64],
+    /// Joint torques (N·m), `joints` entries.
+    pub tau: &'a [f64],
+    /// Tool point (cm).
+    pub pos: [f64; 3],
+    /// Unit direction of the tool line.
+    pub dir: [f64; 3],
+    /// Reference tool point (cm).
+    pub pos_ref: [f64; 3],
+    /// Reference unit direction.
+    pub dir_ref: [f64; 3],
+    /// Position error `|pos − pos_ref|` (cm).
+    pub e_pos: f64,
+    /// Angle between `dir` and `dir_ref` (degrees).
+    pub e_ang: f64,
+    /// Sliding variable, `joints` entries.
+    pub s: &'a [f64],
+    /// Super-twisting integral state, `joints` entries.
+    pub mu: &'a [f64],
+    /// Stick figure in cm (may be empty).
+    pub skeleton: &'a [[f64; 3]],
+}
+
+impl Sample {
+    /// The sample, borrowed.
+    pub fn borrowed(&self) -> SampleRef<'_> {
+        SampleRef {
+            t: self.t,
+            q: &self.q,
+            qd: &self.qd,
+            tau: &self.tau,
+            pos: self.pos,
+            dir: self.dir,
+            pos_ref: self.pos_ref,
+            dir_ref: self.dir_ref,
+            e_pos: self.e_pos,
+            e_ang: self.e_ang,
+            s: &self.s,
+            mu: &self.mu,
+            skeleton: &self.skeleton,
+        }
+    }
+}
+
+/// Everything recorded during one run, one entry per controller step. The per-joint
+/// quantities are [`Rows`]: one flat vector each, `record.q[k][j]` as with nested vectors.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RunRecord {
     /// Number of joints `n`.
     pub joints: usize,
     /// Time (s), at the controller rate.
     pub t: Vec<f64>,
-    /// Joint positions (rad), `n` entries per sample.
-    pub q: Vec<Vec<f64>>,
+    /// Joint positions (rad), `n` entries per sample (`q[k][j]`).
+    pub q: Rows<f64>,
     /// Joint rates (rad/s), `n` entries per sample.
-    pub qd: Vec<Vec<f64>>,
+    pub qd: Rows<f64>,
     /// Joint torques (N·m), `n` entries per sample.
-    pub tau: Vec<Vec<f64>>,
+    pub tau: Rows<f64>,
     /// Tool point (cm).
     pub pos: Vec<[f64; 3]>,
     /// Unit direction of the tool line.
@@ -103,13 +156,13 @@ pub struct RunRecord {
     /// Angle between `dir` and `dir_ref` (degrees).
     pub e_ang: Vec<f64>,
     /// Sliding variable, `n` entries per sample.
-    pub s: Vec<Vec<f64>>,
+    pub s: Rows<f64>,
     /// Super-twisting integral state, `n` entries per sample.
-    pub mu: Vec<Vec<f64>>,
+    pub mu: Rows<f64>,
     /// Per sample, the stick figure's points in cm: base, joint points along the chain, tool
-    /// point. Either empty (not recorded, e.g. after [`RunRecord::read_csv`]) or one entry per
-    /// sample.
-    pub skeleton: Vec<Vec<[f64; 3]>>,
+    /// point. Either empty (not recorded, e.g. after [`RunRecord::read_csv`]) or one row per
+    /// sample (NaN points for a sample pushed without one).
+    pub skeleton: Rows<[f64; 3]>,
     /// Joint limits (rad) `(lower, upper)`, if the model has them.
     pub limits: Option<Vec<(f64, f64)>>,
     /// Why the run stopped early (divergence, non-finite state); `None` if it completed.
@@ -117,18 +170,17 @@ pub struct RunRecord {
 }
 
 mod csv;
+mod rows;
 mod summary;
 
 pub use csv::csv_header;
+pub use rows::{Rows, RowsIter};
 pub use summary::{ErrorStats, LimitViolation, Summary};
 
 impl RunRecord {
     /// An empty record for an arm with `joints` joints.
     pub fn new(joints: usize) -> Self {
-        Self {
-            joints,
-            ..Self::default()
-        }
+        Self::with_capacity(joints, 0)
     }
 
     /// An empty record with room for `capacity` samples.
@@ -136,18 +188,18 @@ impl RunRecord {
         Self {
             joints,
             t: Vec::with_capacity(capacity),
-            q: Vec::with_capacity(capacity),
-            qd: Vec::with_capacity(capacity),
-            tau: Vec::with_capacity(capacity),
+            q: Rows::with_capacity(joints, capacity),
+            qd: Rows::with_capacity(joints, capacity),
+            tau: Rows::with_capacity(joints, capacity),
             pos: Vec::with_capacity(capacity),
             dir: Vec::with_capacity(capacity),
             pos_ref: Vec::with_capacity(capacity),
             dir_ref: Vec::with_capacity(capacity),
             e_pos: Vec::with_capacity(capacity),
             e_ang: Vec::with_capacity(capacity),
-            s: Vec::with_capacity(capacity),
-            mu: Vec::with_capacity(capacity),
-            skeleton: Vec::with_capacity(capacity),
+            s: Rows::with_capacity(joints, capacity),
+            mu: Rows::with_capacity(joints, capacity),
+            skeleton: Rows::new(0),
             limits: None,
             stopped: None,
         }
@@ -159,13 +211,23 @@ impl RunRecord {
     /// If `q`, `qd`, `tau`, `s` or `mu` do not have `joints` entries (a programming error of the
     /// caller; a record filled field by field is checked by [`RunRecord::validate`] instead).
     pub fn push(&mut self, sample: Sample) {
+        self.push_ref(sample.borrowed());
+    }
+
+    /// Appends one sample, copied from borrowed slices (no allocation once the record has
+    /// room, see [`RunRecord::with_capacity`]).
+    ///
+    /// # Panics
+    /// As [`RunRecord::push`]; also if the stick figure changes its number of points.
+    pub fn push_ref(&mut self, sample: SampleRef<'_>) {
         let n = self.joints;
-        for (name, v) in [
-            ("q", &sample.q),
-            ("qd", &sample.qd),
-            ("tau", &sample.tau),
-            ("s", &sample.s),
-            ("mu", &sample.mu),
+        let capacity = self.t.capacity();
+        for (name, v, rows) in [
+            ("q", sample.q, &mut self.q),
+            ("qd", sample.qd, &mut self.qd),
+            ("tau", sample.tau, &mut self.tau),
+            ("s", sample.s, &mut self.s),
+            ("mu", sample.mu, &mut self.mu),
         ] {
             assert_eq!(
                 v.len(),
@@ -173,41 +235,41 @@ impl RunRecord {
                 "RunRecord::push: `{name}` has {} entries, the record has {n} joints",
                 v.len()
             );
+            if rows.width() != n && rows.is_empty() {
+                *rows = Rows::with_capacity(n, capacity);
+            }
+            if let Err(len) = rows.try_push(v) {
+                panic!(
+                    "RunRecord::push: `{name}` has {len} entries, its rows {}",
+                    rows.width()
+                );
+            }
         }
-        let Sample {
-            t,
-            q,
-            qd,
-            tau,
-            pos,
-            dir,
-            pos_ref,
-            dir_ref,
-            e_pos,
-            e_ang,
-            s,
-            mu,
-            skeleton,
-        } = sample;
-        // Keep `skeleton` either empty or one entry per sample.
-        if !skeleton.is_empty() && self.skeleton.len() < self.t.len() {
-            self.skeleton.resize(self.t.len(), Vec::new());
+        // Keep `skeleton` either empty or one row per sample.
+        let skeleton = sample.skeleton;
+        if !skeleton.is_empty() {
+            if self.skeleton.is_empty() && self.skeleton.width() != skeleton.len() {
+                self.skeleton = Rows::with_capacity(skeleton.len(), capacity);
+            }
+            while self.skeleton.len() < self.t.len() {
+                self.skeleton.push_filled([f64::NAN; 3]);
+            }
+            if let Err(len) = self.skeleton.try_push(skeleton) {
+                panic!(
+                    "RunRecord::push: the stick figure has {len} points, earlier ones {}",
+                    self.skeleton.width()
+                );
+            }
+        } else if !self.skeleton.is_empty() {
+            self.skeleton.push_filled([f64::NAN; 3]);
         }
-        if !skeleton.is_empty() || !self.skeleton.is_empty() {
-            self.skeleton.push(skeleton);
-        }
-        self.t.push(t);
-        self.q.push(q);
-        self.qd.push(qd);
-        self.tau.push(tau);
-        self.pos.push(pos);
-        self.dir.push(dir);
-        self.pos_ref.push(pos_ref);
-        self.dir_ref.push(dir_ref);
-        self.e_pos.push(e_pos);
-        self.e_ang.push(e_ang);
-        self.s.push(s);
-        self.mu.push(mu);
+        self.t.push(sample.t);
+        self.pos.push(sample.pos);
+        self.dir.push(sample.dir);
+        self.pos_ref.push(sample.pos_ref);
+        self.dir_ref.push(sample.dir_ref);
+        self.e_pos.push(sample.e_pos);
+        self.e_ang.push(sample.e_ang);
     }
 
     /// Number of samples.
@@ -224,18 +286,18 @@ impl RunRecord {
     pub fn sample(&self, k: usize) -> Option<Sample> {
         Some(Sample {
             t: *self.t.get(k)?,
-            q: self.q.get(k)?.clone(),
-            qd: self.qd.get(k)?.clone(),
-            tau: self.tau.get(k)?.clone(),
+            q: self.q.get(k)?.to_vec(),
+            qd: self.qd.get(k)?.to_vec(),
+            tau: self.tau.get(k)?.to_vec(),
             pos: *self.pos.get(k)?,
             dir: *self.dir.get(k)?,
             pos_ref: *self.pos_ref.get(k)?,
             dir_ref: *self.dir_ref.get(k)?,
             e_pos: *self.e_pos.get(k)?,
             e_ang: *self.e_ang.get(k)?,
-            s: self.s.get(k)?.clone(),
-            mu: self.mu.get(k)?.clone(),
-            skeleton: self.skeleton.get(k).cloned().unwrap_or_default(),
+            s: self.s.get(k)?.to_vec(),
+            mu: self.mu.get(k)?.to_vec(),
+            skeleton: self.skeleton.get(k).map(<[_]>::to_vec).unwrap_or_default(),
         })
     }
 
@@ -278,10 +340,10 @@ impl RunRecord {
             ("s", &self.s),
             ("mu", &self.mu),
         ] {
-            if let Some((k, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != n) {
+            if rows.width() != n && !rows.is_empty() {
                 return Err(RecordError::Inconsistent(format!(
-                    "`{name}` at sample {k} has {} entries, the record has {n} joints",
-                    row.len()
+                    "`{name}` has {} entries per sample, the record has {n} joints",
+                    rows.width()
                 )));
             }
         }
