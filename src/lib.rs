@@ -154,6 +154,7 @@
 //! types only (each must be closed): for large algebras, with `products = [...]`, it
 //! keeps the expansion to what a program uses.
 #![no_std]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub use ga_core::*;
 pub use ga_macros::algebra;

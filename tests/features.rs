@@ -1,5 +1,5 @@
 //! The optional `serde` and `bytemuck` support of generated types
-//! (`cargo test -p ga --features serde,bytemuck --test features`).
+//! (`cargo test -p ga-typed --features serde,bytemuck --test features`).
 #![cfg(all(feature = "serde", feature = "bytemuck"))]
 
 ga::algebra! {

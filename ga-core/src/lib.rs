@@ -13,6 +13,7 @@
 //! the engine and the run-time algebra. Without `std`, `libm` supplies the
 //! transcendental functions.
 #![no_std]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 #![warn(missing_docs)]
 
 #[cfg(feature = "alloc")]

@@ -1,11 +1,12 @@
 //! The `algebra!` macro: typed sparse geometric algebra generated at compile time.
 //!
 //! Use it through the `ga` crate, which re-exports it with the engine the generated
-//! code names. The input is parsed ([`parse`]), checked and modelled with the exact
-//! engine of `ga-core` ([`model`], names checked by [`names`]), and expanded to plain
-//! arithmetic ([`expand`]); the tokens get the user's spans back ([`tokens`]). With
+//! code names. The input is parsed (`parse`), checked and modelled with the exact
+//! engine of `ga-core` (`model`, names checked by `names`), and expanded to plain
+//! arithmetic (`expand`); the tokens get the user's spans back (`tokens`). With
 //! errors, every error is reported at its token and the module is still emitted with
-//! stand-in types ([`fallback`]), so no follow-on errors hide the real ones.
+//! stand-in types (`fallback`), so no follow-on errors hide the real ones.
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod expand;
 mod fallback;
