@@ -16,6 +16,7 @@
 //! on top, so `default-features = false` leaves the library alone. The paper, its corrections
 //! and the choices it leaves open are in `docs/model.md`.
 #![forbid(unsafe_code)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod cga;
 pub mod chain;

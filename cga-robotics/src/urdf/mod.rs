@@ -36,7 +36,7 @@
 //! unsupported) joints cannot affect the chain and are ignored. Links outside the root link's
 //! subtree, or in other trees of the file, are ignored too.
 //!
-//! A `<limit>` element on a revolute or prismatic joint is kept as [`JointLimits`]; one that is
+//! A `<limit>` element on a revolute or prismatic joint is kept as [`JointLimits`](crate::chain::JointLimits); one that is
 //! absent or all zero is read as no limits.
 //!
 //! The XML is read with `roxmltree`, and only the elements the model uses (`robot`, `link`,
@@ -380,10 +380,10 @@ impl Chain {
     }
 
     /// Writes the chain as a URDF that [`Chain::from_urdf_str`] reads back to the same chain
-    /// (to rounding; the tool link is [`ToolFrame::name`]).
+    /// (to rounding; the tool link is [`ToolFrame::name`](crate::chain::ToolFrame::name)).
     ///
     /// The root link is the base (named after [`Chain::base`], or `base`), each body is a link
-    /// whose frame has the orientation of [`Joint::frame`] and its origin at [`Joint::point`]
+    /// whose frame has the orientation of [`Joint::frame`](crate::chain::Joint::frame) and its origin at [`Joint::point`](crate::chain::Joint::point)
     /// (so a revolute joint's axis passes through it), with an inertial in those axes; each
     /// joint carries its origin relative to the previous link, its axis in its own frame and
     /// its limits (a revolute joint without limits is written as `continuous`); the tool is a
