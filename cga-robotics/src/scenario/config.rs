@@ -46,7 +46,7 @@ impl fmt::Display for ControllerKind {
 /// The robot: the built-in paper arm or a URDF chain.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum RobotSpec {
-    /// `robot = "paper-arm"`: [`Model::paper_arm`], gravity `(0, −9.81, 0)`.
+    /// `robot = "paper-arm"`: [`Model::paper_arm`](crate::model::Model::paper_arm), gravity `(0, −9.81, 0)`.
     #[default]
     PaperArm,
     /// `robot = { urdf = "path", tool = "link", gravity = [gx, gy, gz],
@@ -324,7 +324,7 @@ impl Default for SummaryConfig {
     }
 }
 
-/// Every parameter of a run; see the [module documentation](self) for the TOML form.
+/// Every parameter of a run; see the [module documentation](crate::scenario) for the TOML form.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScenarioConfig {
