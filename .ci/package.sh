@@ -16,10 +16,8 @@ step() { printf '\n==> %s\n' "$*"; }
 packages=(ga-core ga-macros ga-typed cga-robotics cga-arm)
 limit=$((1024 * 1024))
 
-step "cargo package --workspace (each package built from its .crate)"
-log="$(mktemp)"
-trap 'rm -f "$log"' EXIT
-cargo package --workspace 2>&1 | tee "$log"
+step "cargo package --workspace --exclude ga-benches (each package built from its .crate)"
+cargo package --workspace --exclude ga-benches
 
 step "cargo publish --workspace --dry-run"
 cargo publish --workspace --dry-run --no-verify
