@@ -43,7 +43,7 @@ edition = "2021"
 publish = false
 
 [dependencies]
-ga = { path = "$ROOT" }
+ga = { package = "ga-typed", path = "$ROOT" }
 
 [workspace]
 EOF
