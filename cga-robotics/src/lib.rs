@@ -41,6 +41,7 @@ pub mod scenario;
 pub use dynamics::{aba, coriolis, crba, forward_dynamics, gravity, rnea};
 pub use kinematics::{forward_kinematics, jacobian};
 
+// The workspace README's examples, as doctests; only in the repository (`build.rs`).
 #[doc = include_str!("../../README.md")]
-#[cfg(doctest)]
+#[cfg(all(doctest, workspace_readme))]
 pub struct ReadmeDoctests;
