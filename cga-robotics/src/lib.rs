@@ -17,6 +17,7 @@
 //! separate `cga-arm` crate, so the default features are the library alone. The paper, its
 //! corrections and the choices it leaves open are in `docs/model.md`.
 #![forbid(unsafe_code)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod cga;
 pub mod chain;
@@ -40,6 +41,7 @@ pub mod scenario;
 pub use dynamics::{aba, coriolis, crba, forward_dynamics, gravity, rnea};
 pub use kinematics::{center_of_mass, forward_kinematics, frames, jacobian};
 
+// The workspace README's examples, as doctests; only in the repository (`build.rs`).
 #[doc = include_str!("../../README.md")]
-#[cfg(doctest)]
+#[cfg(all(doctest, workspace_readme))]
 pub struct ReadmeDoctests;
