@@ -2,8 +2,8 @@
 # The Python bindings' CI, as a release builds and a user installs them:
 #   1. `maturin build --release`: one abi3 wheel (`cp39-abi3`, every CPython >= 3.9), and
 #      `maturin sdist`, which must hold the crates the extension is built from;
-#   2. a fresh venv with only that wheel, pytest and Pinocchio's bindings (`pin`, the
-#      reference the tests compare against) installed;
+#   2. a fresh venv with only that wheel, pytest, Pinocchio's bindings (`pin`, the
+#      reference the tests compare against) and example-robot-data (whole robots' URDFs);
 #   3. the pytest suite run from a directory outside the source tree, against the installed
 #      wheel (checked: `cga_robotics` is imported from the venv's site-packages).
 # Exits non-zero on any failure, and when pytest collects no test (its exit 5).
@@ -56,11 +56,11 @@ for member in pyproject.toml PKG-INFO cga-robotics/python/Cargo.toml \
     grep -qx "cga_robotics-[^/]*/$member" <<<"$listing" || fail "the sdist lacks $member"
 done
 
-step "a fresh venv at $venv: the wheel, pytest, pin"
+step "a fresh venv at $venv: the wheel, pytest, pin, example-robot-data"
 rm -rf "$venv"
 "$python" -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install "$wheel" pytest pin
+"$venv/bin/python" -m pip install "$wheel" pytest pin example-robot-data
 
 # Outside the source tree, so that nothing but the installed wheel can be imported.
 outside="$(mktemp -d)"
