@@ -42,7 +42,7 @@ fn robots() -> Vec<(&'static str, Model)> {
         Model::from_chain(&chain, g).unwrap()
     };
     vec![
-        ("branched_arm", load("python/tests/data/branched_arm.urdf")),
+        ("branched_arm", load("tests/data/branched_arm.urdf")),
         ("pr2", load("tests/data/robots/pr2.urdf")),
     ]
 }
