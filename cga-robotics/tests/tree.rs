@@ -448,5 +448,8 @@ fn a_large_tree_imports_in_linear_time() {
     let small = time(55_000);
     let large = time(110_000);
     eprintln!("55 000 links: {small:.3} s, 110 000 links: {large:.3} s");
-    assert!(large < 3.5 * small + 0.05, "{small} s then {large} s: not linear");
+    assert!(
+        large < 3.5 * small + 0.05,
+        "{small} s then {large} s: not linear"
+    );
 }

@@ -3,6 +3,7 @@
 //! ```text
 //! cga-arm eval --urdf FILE --tool LINK [--lock NAME=VALUE]... [--lock-others]
 //!               [--gravity GX,GY,GZ] --states STATES.json [--pretty] [--view VIEW.html]
+//! cga-arm eval --urdf FILE --tree [--tool LINK] ...  (the whole tree; the same options)
 //! cga-arm eval --paper-arm [--gravity GX,GY,GZ] --states STATES.json
 //! cga-arm simulate [--out DIR] [--duration SECONDS] [--config FILE.toml]
 //!                  [--controller super-twisting|computed-torque] [--no-figures]
@@ -275,12 +276,17 @@ struct MergeArgs {
 #[derive(Debug, Args)]
 #[command(group(ArgGroup::new("robot").required(true).args(["urdf", "paper_arm"])))]
 struct RobotArgs {
-    /// URDF file of the robot (with --tool).
-    #[arg(long, value_name = "FILE", requires = "tool")]
+    /// URDF file of the robot (with --tool, or --tree).
+    #[arg(long, value_name = "FILE")]
     urdf: Option<PathBuf>,
-    /// The tool (end-effector) link of the URDF: the chain runs from the root link to it.
+    /// The tool (end-effector) link of the URDF: the chain runs from the root link to it
+    /// (with --tree: the tool frame of the whole tree).
     #[arg(long, value_name = "LINK", requires = "urdf")]
     tool: Option<String>,
+    /// Load the URDF's whole tree: every movable joint a coordinate, depth-first from the
+    /// root (--tool optional: the tool frame, the last body's link without it).
+    #[arg(long, requires = "urdf")]
+    tree: bool,
     /// Use the paper's built-in 5-DOF arm instead of a URDF.
     #[arg(long)]
     paper_arm: bool,
@@ -353,7 +359,7 @@ fn parse_gravity(s: &str) -> Result<Gravity, GravityError> {
 #[derive(Debug, thiserror::Error)]
 enum CliError {
     /// Neither a URDF nor the paper arm.
-    #[error("give either --urdf FILE --tool LINK or --paper-arm")]
+    #[error("give --urdf FILE --tool LINK, --urdf FILE --tree, or --paper-arm")]
     NoRobot,
     /// `--lock`/`--lock-others` without a URDF robot.
     #[error("{0}")]
@@ -458,14 +464,19 @@ fn load_model(robot: &RobotArgs) -> Result<Model, CliError> {
         }
         return Ok(model);
     }
-    let (Some(path), Some(tool)) = (&robot.urdf, &robot.tool) else {
+    let Some(path) = &robot.urdf else {
         return Err(CliError::NoRobot);
     };
     let gravity = robot
         .gravity
         .map_or(Vector3::new(0.0, 0.0, -9.81), |Gravity(g)| g);
-    let chain =
-        Chain::from_urdf_file_with(path, tool, &robot.locks.options()).map_err(CliError::Urdf)?;
+    let options = robot.locks.options();
+    let chain = match (&robot.tool, robot.tree) {
+        (tool, true) => Chain::from_urdf_tree_file(path, tool.as_deref(), &options),
+        (Some(tool), false) => Chain::from_urdf_file_with(path, tool, &options),
+        (None, false) => return Err(CliError::NoRobot),
+    }
+    .map_err(CliError::Urdf)?;
     Model::from_chain(&chain, gravity).map_err(|e| match e {
         ModelError::Urdf(e) => CliError::Urdf(e),
         source => CliError::Model {

@@ -278,3 +278,51 @@ fn eval_view_to_an_unwritable_place_is_a_clean_error() {
     assert!(err.contains("--view") && err.contains("view.html"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn eval_of_a_whole_tree_writes_its_view_with_the_tree() {
+    let dir = std::env::temp_dir().join(format!("cga-arm-tree-view-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/branched_arm.urdf"
+    );
+    let model = cga_robotics::model::Model::from_urdf_tree_file(
+        urdf,
+        nalgebra::Vector3::new(0.0, 0.0, -9.81),
+    )
+    .unwrap();
+    let states = dir.join("states.json");
+    let q = vec![0.1; model.nq()];
+    std::fs::write(&states, serde_json::json!([{ "q": q }]).to_string()).unwrap();
+    let view = dir.join("view.html");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cga-arm"))
+        .args(["eval", "--urdf", urdf, "--tree", "--states"])
+        .arg(&states)
+        .arg("--view")
+        .arg(&view)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&view).unwrap();
+    // the parents of the tree, as the model has them (a gripper and a head branch off)
+    let parents: Vec<String> = model
+        .parents()
+        .iter()
+        .map(|p| p.map_or("-1".to_string(), |p| p.to_string()))
+        .collect();
+    assert!(model
+        .parents()
+        .iter()
+        .enumerate()
+        .any(|(i, p)| *p != i.checked_sub(1)));
+    assert!(
+        html.contains(&format!("\"parents\":[{}]", parents.join(","))),
+        "parents missing"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

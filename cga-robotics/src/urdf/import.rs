@@ -418,9 +418,7 @@ impl<'a> Importer<'a> {
         let mut base_parts: Vec<Part> = Vec::new();
         let mut frames: Vec<Frame> = Vec::new();
         let mut owner_of: HashMap<&str, (Option<usize>, Isometry3<f64>)> = HashMap::new();
-        // (link, its pose, its owner before it is visited, the joint it hangs from)
-        let mut stack: Vec<(&str, Isometry3<f64>, Option<usize>, Option<usize>)> =
-            vec![(root, Isometry3::identity(), None, None)];
+        let mut stack: Vec<Visit<'_>> = vec![(root, Isometry3::identity(), None, None)];
         while let Some((link, pose, parent_owner, via)) = stack.pop() {
             if owner_of.contains_key(link) {
                 return Err(UrdfError::Cycle {
@@ -681,6 +679,10 @@ fn combine(name: &str, parts: &[Part], origin: Point3<f64>) -> Body {
         inertia,
     }
 }
+
+/// A link to visit in the tree walk: its name, its pose, the body that carries its parent
+/// link (`None`: the base), the joint it hangs from.
+type Visit<'a> = (&'a str, Isometry3<f64>, Option<usize>, Option<usize>);
 
 /// The motion of a movable joint at position `q` in its own frame.
 fn joint_motion(joint: &JointTag, q: f64) -> Result<Isometry3<f64>, UrdfError> {

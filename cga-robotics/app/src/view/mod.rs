@@ -103,6 +103,10 @@ pub struct ViewData {
     pub prismatic: Vec<bool>,
     /// The coordinates' names (the plots' torque series).
     pub coordinate_names: Vec<String>,
+    /// Per joint: the joint it is mounted on (its index), −1 on the base: the tree.
+    pub parents: Vec<f64>,
+    /// The joint whose body carries the tool.
+    pub tool_body: f64,
     /// The world's up direction (against gravity; `z` without gravity).
     pub up: [f64; 3],
     /// The time (s) of each frame (the state index for a list of states).
@@ -167,6 +171,12 @@ impl ViewData {
                 .into_iter()
                 .map(str::to_string)
                 .collect(),
+            parents: model
+                .parents()
+                .iter()
+                .map(|p| p.map_or(-1.0, |p| p as f64))
+                .collect(),
+            tool_body: model.tool_body() as f64,
             up,
             ..ViewData::default()
         }
@@ -295,6 +305,8 @@ impl ViewData {
         o.key("joint_names").strings(&self.joint_names);
         o.key("prismatic").bools(&self.prismatic);
         o.key("coordinate_names").strings(&self.coordinate_names);
+        o.key("parents").numbers(&self.parents, 0);
+        o.key("tool_body").numbers(&[self.tool_body], 0);
         o.key("up").numbers(&self.up, 6);
         o.key("tool_colour").string(&format!(
             "#{:02x}{:02x}{:02x}",

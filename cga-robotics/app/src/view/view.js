@@ -4,6 +4,9 @@
 const D = JSON.parse(document.getElementById('run-data').textContent);
 const $ = (id) => document.getElementById(id);
 const NJ = D.joint_names.length;
+// the tree: the joint each joint is mounted on (-1: the base), and the tool's joint
+const PARENTS = D.parents || Array.from({ length: NJ }, (_, j) => j - 1);
+const TOOL_BODY = D.tool_body ? D.tool_body[0] : NJ - 1;
 const F = D.t.length;
 const T0 = D.t[0];
 const T1 = D.t[F - 1];
@@ -104,7 +107,8 @@ function makeScene() {
   const cyl = new THREE.CylinderGeometry(1, 1, 1, 24);
   const ball = new THREE.SphereGeometry(1, 24, 16);
 
-  // links: base → joint 1 → … → joint n → tool, capsules (a cylinder and the balls at the ends)
+  // links: each joint's origin from its parent's (the base for a root joint), and the tool
+  // from its joint: capsules (a cylinder and the balls at the ends)
   const links = [];
   for (let i = 0; i <= NJ; i++) {
     const m = new THREE.Mesh(cyl, linkMat);
@@ -191,7 +195,8 @@ function makeScene() {
     for (let j = 0; j < NJ; j++) pts.push(vec(D.joints, k, 3 * NJ, 3 * j));
     const tool = vec(D.tool, k, 3);
     pts.push(tool);
-    for (let i = 0; i <= NJ; i++) place(links[i], pts[i], pts[i + 1], r);
+    for (let i = 0; i < NJ; i++) place(links[i], pts[PARENTS[i] + 1], pts[i + 1], r);
+    place(links[NJ], pts[TOOL_BODY + 1], tool, r);
     for (let i = 0; i <= NJ; i++) balls[i].position.copy(pts[i]);
     for (let j = 0; j < NJ; j++) {
       const d = vec(D.axes, k, 3 * NJ, 3 * j);
