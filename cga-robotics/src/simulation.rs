@@ -6,8 +6,12 @@
 //!   control_period` (the period is split into `⌈control_period / plant_step⌉` equal
 //!   substeps).
 //! * **Control**: at every `t_k = k · control_period` the controller sees the (optionally
-//!   noisy) state and returns torques, held constant until `t_{k+1}` (zero-order hold),
-//!   optionally saturated per joint.
+//!   noisy) state and returns torques, held constant until `t_{k+1}` (zero-order hold).
+//! * **Effort limits**: the controller's own ([`Controller::set_effort_limits`]; e.g. the
+//!   URDF's `effort`, [`effort_limits`]) and [`SimulationOptions::torque_limit`]: for the run
+//!   the controller is given the tighter of the two (so its anti-windup knows them) and the
+//!   applied torque is cut to them. The record keeps them and every stretch of steps a
+//!   joint's torque stood at its limit ([`RunRecord::saturation`]).
 //! * **Disturbance**: `A sin(ω t + φ)` on every joint, as a joint acceleration `a_d` (rad/s²)
 //!   or a joint torque `τ_d` (N·m), evaluated at every RK4 stage.
 //! * **Measurement noise**: Gaussian on `q` and `q̇`, from a seeded generator
@@ -27,7 +31,7 @@ use crate::control::{pose_errors, pose_of, Controller, POSITION_SCALE};
 use crate::forward_dynamics::{forward_dynamics, forward_dynamics_from_kinematics, DynamicsError};
 use crate::forward_kinematics::forward_kinematics;
 use crate::model::{Data, Model, ModelError};
-use crate::record::{RunRecord, Sample};
+use crate::record::{RunRecord, Sample, SaturationSpan};
 use crate::rng::Rng;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -246,6 +250,21 @@ pub enum SimulationError {
 /// The text of [`SimulationError::TooMuchWork`] after the field.
 pub fn too_much_work_message(quantity: &str, value: f64, limit: f64, hint: &str) -> String {
     format!("the run would take {value:.3e} {quantity}, more than the limit of {limit:.0e}: {hint}")
+}
+
+/// The effort limits of a chain's coordinates (its joints that mimic no other, in order):
+/// each joint's `effort` (N·m, N for prismatic joints); infinity for a joint without limits
+/// or with an effort of 0 (a URDF's "not given").
+pub fn effort_limits(chain: &Chain) -> Vec<f64> {
+    chain
+        .joints
+        .iter()
+        .filter(|j| j.mimic.is_none())
+        .map(|j| match j.limits {
+            Some(l) if l.effort > 0.0 && l.effort.is_finite() => l.effort,
+            _ => f64::INFINITY,
+        })
+        .collect()
 }
 
 /// `model`'s chain with body masses scaled by `mass_scale` and inertias (about the centres
@@ -598,9 +617,26 @@ fn first_non_finite(v: &[f64]) -> Option<usize> {
 
 /// Runs the closed loop from `(q0, qd0)` for `opts.duration` and records it.
 ///
-/// The controller is [`reset`](Controller::reset) first. Divergence does not return an
-/// error: the record stops there with [`RunRecord::stopped`] set.
+/// The controller is [`reset`](Controller::reset) first; for the run its effort limits are
+/// the tighter of its own and `opts.torque_limit` (its own are restored after). Divergence
+/// does not return an error: the record stops there with [`RunRecord::stopped`] set.
 pub fn simulate(
+    plant_model: &Model,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    opts: &SimulationOptions,
+) -> Result<RunRecord, SimulationError> {
+    let own = controller.effort_limits().to_vec();
+    let record = simulate_limited(plant_model, controller, q0, qd0, opts);
+    if controller.effort_limits() != own.as_slice() {
+        // `own` was accepted before, so it is accepted again.
+        let _ = controller.set_effort_limits(&own);
+    }
+    record
+}
+
+fn simulate_limited(
     plant_model: &Model,
     controller: &mut dyn Controller,
     q0: &[f64],
@@ -637,14 +673,30 @@ pub fn simulate(
     let substeps = opts.substeps();
     let tc = opts.control_period;
     let h = tc / substeps as f64;
-    let limit = |j: usize| match opts.torque_limit.len() {
+    let option_limit = |j: usize| match opts.torque_limit.len() {
         0 => f64::INFINITY,
         1 => opts.torque_limit[0],
         _ => opts.torque_limit[j],
     };
+    let limits: Vec<f64> = (0..n)
+        .map(|j| option_limit(j).min(controller.effort_limits()[j]))
+        .collect();
+    if limits != controller.effort_limits() {
+        controller
+            .set_effort_limits(&limits)
+            .map_err(|e| SimulationError::Invalid {
+                field: "torque_limit",
+                message: e.to_string(),
+            })?;
+    }
+    let limit = |j: usize| limits[j];
+    let limited = limits.iter().any(|l| l.is_finite());
+    // per joint: the open span at the limit (its index in `record.saturation`)
+    let mut open_span: Vec<Option<usize>> = vec![None; n];
 
     let mut record = RunRecord::with_capacity(n, steps + 1);
     record.limits = Some(plant_model.position_limits().to_vec());
+    record.effort_limits = limited.then(|| limits.clone());
     let mut plant = Plant {
         model: plant_model,
         data: Data::new(plant_model),
@@ -687,6 +739,34 @@ pub fn simulate(
         for j in 0..n {
             let l = limit(j);
             tau[j] = raw[j].clamp(-l, l);
+            if !limited {
+                continue;
+            }
+            // a span at the limit: the torque held there over this period
+            let side = if tau[j] >= l {
+                1
+            } else if tau[j] <= -l {
+                -1
+            } else {
+                0
+            };
+            let held = if k < steps { tc } else { 0.0 };
+            match (side, open_span[j]) {
+                (0, _) => open_span[j] = None,
+                (_, Some(i)) if record.saturation[i].side == side => {
+                    record.saturation[i].duration += held;
+                }
+                _ if held == 0.0 => open_span[j] = None,
+                _ => {
+                    open_span[j] = Some(record.saturation.len());
+                    record.saturation.push(SaturationSpan {
+                        joint: j + 1,
+                        start: t,
+                        duration: held,
+                        side,
+                    });
+                }
+            }
         }
         // record the true state (the plant's kinematics at q serve the first RK4 stage too)
         forward_kinematics(plant_model, &mut plant.data, &q);

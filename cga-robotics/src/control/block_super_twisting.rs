@@ -1,7 +1,8 @@
 //! The paper's block-control super-twisting pose controller (eqs. 19–26, corrected as the
 //! [module documentation](super) says).
 
-use super::{Controller, PoseKinematics, Reference, ReferenceSample, StepInfo};
+use super::limits::Saturation;
+use super::{Controller, EffortLimitError, PoseKinematics, Reference, ReferenceSample, StepInfo};
 use crate::model::{check_len, Model};
 use crate::rnea::rnea_from_kinematics;
 use nalgebra::{DVector, Vector6};
@@ -66,6 +67,7 @@ pub struct SuperTwistingController {
     mu: DVector<f64>,
     u: DVector<f64>,
     tau: DVector<f64>,
+    sat: Saturation,
 }
 
 impl SuperTwistingController {
@@ -84,6 +86,7 @@ impl SuperTwistingController {
             mu: DVector::zeros(n),
             u: DVector::zeros(n),
             tau: DVector::zeros(n),
+            sat: Saturation::new(n),
         }
     }
 
@@ -109,7 +112,7 @@ impl SuperTwistingController {
 }
 
 #[inline]
-fn sign(x: f64) -> f64 {
+pub(super) fn sign(x: f64) -> f64 {
     if x > 0.0 {
         1.0
     } else if x < 0.0 {
@@ -157,8 +160,12 @@ impl Controller for SuperTwistingController {
         // τ = M(u0 + u1) = M(δJ + u1) + C q̇ + g (eq. 25): inverse dynamics at q̈ = δJ + u1
         let tau = rnea_from_kinematics(&self.kin.model, &mut self.kin.data, qd, self.u.as_slice());
         self.tau.copy_from(tau);
+        self.sat.apply(self.tau.as_mut_slice());
         for i in 0..n {
-            self.mu[i] -= g.big_sigma * sign(self.s[i]) * dt;
+            let d = -g.big_sigma * sign(self.s[i]) * dt;
+            if self.sat.integrate(i, d) {
+                self.mu[i] += d;
+            }
         }
         self.tau.as_slice()
     }
@@ -183,6 +190,15 @@ impl Controller for SuperTwistingController {
         self.mu.fill(0.0);
         self.s.fill(0.0);
         self.tau.fill(0.0);
+        self.sat.reset();
         self.info = StepInfo::default();
+    }
+
+    fn set_effort_limits(&mut self, limits: &[f64]) -> Result<(), EffortLimitError> {
+        self.sat.set(limits)
+    }
+
+    fn effort_limits(&self) -> &[f64] {
+        self.sat.limits()
     }
 }

@@ -1,7 +1,8 @@
 //! A computed-torque task-space PD controller: the baseline the super-twisting law is
 //! compared with.
 
-use super::{Controller, PoseKinematics, Reference, StepInfo, POSITION_SCALE};
+use super::limits::Saturation;
+use super::{Controller, EffortLimitError, PoseKinematics, Reference, StepInfo, POSITION_SCALE};
 use crate::jacobian::{jacobian_time_derivatives, pose_jacobian_dot};
 use crate::model::{check_len, Model};
 use crate::rnea::rnea_from_kinematics;
@@ -48,6 +49,7 @@ pub struct ComputedTorquePd {
     s: DVector<f64>,
     zeros: DVector<f64>,
     tau: DVector<f64>,
+    sat: Saturation,
 }
 
 impl ComputedTorquePd {
@@ -64,6 +66,7 @@ impl ComputedTorquePd {
             s: DVector::zeros(n),
             zeros: DVector::zeros(n),
             tau: DVector::zeros(n),
+            sat: Saturation::new(n),
         }
     }
 
@@ -122,6 +125,7 @@ impl Controller for ComputedTorquePd {
             self.qdd_ref.as_slice(),
         );
         self.tau.copy_from(tau);
+        self.sat.apply(self.tau.as_mut_slice());
         self.tau.as_slice()
     }
 
@@ -144,6 +148,15 @@ impl Controller for ComputedTorquePd {
     fn reset(&mut self) {
         self.s.fill(0.0);
         self.tau.fill(0.0);
+        self.sat.reset();
         self.info = StepInfo::default();
+    }
+
+    fn set_effort_limits(&mut self, limits: &[f64]) -> Result<(), EffortLimitError> {
+        self.sat.set(limits)
+    }
+
+    fn effort_limits(&self) -> &[f64] {
+        self.sat.limits()
     }
 }

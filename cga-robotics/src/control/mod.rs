@@ -55,9 +55,13 @@
 
 mod block_super_twisting;
 mod computed_torque;
+mod limits;
+mod robust;
 
 pub use block_super_twisting::{SuperTwistingController, SuperTwistingGains};
 pub use computed_torque::{ComputedTorquePd, PdGains};
+pub use limits::EffortLimitError;
+pub use robust::{pose_singular_value, RobustGains, RobustSuperTwisting};
 
 use crate::forward_kinematics::forward_kinematics;
 pub use crate::ik::IkError;
@@ -106,6 +110,15 @@ pub trait Controller: Send {
 
     /// Clears the internal states (`μ`) for a new run.
     fn reset(&mut self);
+
+    /// Sets the actuator effort limits, one per joint (N·m, N for prismatic joints;
+    /// `f64::INFINITY` for a joint without one). The torques of every later step are
+    /// saturated to them, and an integral state (`μ`) is not integrated further in the
+    /// direction of a joint's cut torque (anti-windup). Without a call, no limit.
+    fn set_effort_limits(&mut self, limits: &[f64]) -> Result<(), EffortLimitError>;
+
+    /// The effort limits (`f64::INFINITY` where none).
+    fn effort_limits(&self) -> &[f64];
 }
 
 /// The pose, reference and errors of one controller step.
@@ -252,8 +265,14 @@ impl DampedPseudoInverse {
     /// Factors `JᵀJ + λ²I`. If it is singular (only possible with `λ = 0` at a singularity),
     /// a damping of `1e-12 · trace` is added instead of failing.
     pub fn factor(&mut self, j: &DMatrix<f64>) {
+        self.factor_with(j, self.lambda);
+    }
+
+    /// Factors `JᵀJ + λ²I` with the damping `lambda` for this `J` only (a damping scheduled
+    /// on the Jacobian's conditioning); [`DampedPseudoInverse::lambda`] is unchanged.
+    pub fn factor_with(&mut self, j: &DMatrix<f64>, lambda: f64) {
         let n = self.jtj.nrows();
-        let l2 = self.lambda * self.lambda;
+        let l2 = lambda * lambda;
         for a in 0..n {
             for b in 0..=a {
                 let mut s = 0.0;

@@ -112,6 +112,12 @@ pub struct RunRecord {
     pub skeleton: Vec<Vec<[f64; 3]>>,
     /// Joint limits (rad) `(lower, upper)`, if the model has them.
     pub limits: Option<Vec<(f64, f64)>>,
+    /// The actuator effort limits the run applied (N·m or N per joint, infinity where none),
+    /// `None` if it applied none.
+    pub effort_limits: Option<Vec<f64>>,
+    /// When, on which joint and for how long the torque stood at its effort limit, in time
+    /// order (empty: never).
+    pub saturation: Vec<SaturationSpan>,
     /// Why the run stopped early (divergence, non-finite state); `None` if it completed.
     pub stopped: Option<String>,
 }
@@ -121,6 +127,20 @@ mod summary;
 
 pub use csv::csv_header;
 pub use summary::{ErrorStats, LimitViolation, Summary};
+
+/// A stretch of consecutive controller steps whose torque on one joint stood at its effort
+/// limit (held over each control period).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SaturationSpan {
+    /// 1-based joint number.
+    pub joint: usize,
+    /// The first step's time (s).
+    pub start: f64,
+    /// How long the torque was held at the limit: the steps × the control period (s).
+    pub duration: f64,
+    /// `+1` at the upper limit, `−1` at the lower one (the sign of the span's first step).
+    pub side: i8,
+}
 
 impl RunRecord {
     /// An empty record for an arm with `joints` joints.
@@ -149,6 +169,8 @@ impl RunRecord {
             mu: Vec::with_capacity(capacity),
             skeleton: Vec::with_capacity(capacity),
             limits: None,
+            effort_limits: None,
+            saturation: Vec::new(),
             stopped: None,
         }
     }

@@ -96,6 +96,12 @@ impl RunRecord {
             v
         });
 
+        let mut saturated_time = vec![0.0_f64; n];
+        for span in &self.saturation {
+            if let Some(x) = saturated_time.get_mut(span.joint.wrapping_sub(1)) {
+                *x += span.duration;
+            }
+        }
         Summary {
             joints: n,
             samples: len,
@@ -115,6 +121,9 @@ impl RunRecord {
             peak_tau_joint,
             tau_total_variation,
             limit_violations,
+            effort_limits: self.effort_limits.clone(),
+            saturated_time,
+            saturation: self.saturation.clone(),
         }
     }
 }
@@ -226,6 +235,12 @@ pub struct Summary {
     /// `None` if the record has no joint limits; otherwise, for each joint that left its limits,
     /// the first time it did, sorted by time (empty: all joints stayed within limits).
     pub limit_violations: Option<Vec<LimitViolation>>,
+    /// The effort limits the run applied (N·m per joint, infinity where none), `None` if none.
+    pub effort_limits: Option<Vec<f64>>,
+    /// Per joint, the total time its torque stood at the effort limit (s).
+    pub saturated_time: Vec<f64>,
+    /// The stretches at the effort limits, in time order (the record's).
+    pub saturation: Vec<SaturationSpan>,
 }
 
 impl Summary {
@@ -326,6 +341,24 @@ impl fmt::Display for Summary {
             "torque total variation: [{}] N·m",
             list(&self.tau_total_variation)
         )?;
+        match &self.effort_limits {
+            None => writeln!(f, "effort limits: none")?,
+            Some(l) if self.saturation.is_empty() => {
+                writeln!(f, "effort limits: [{}] N·m, never reached", list(l))?
+            }
+            Some(l) => {
+                let first = &self.saturation[0];
+                writeln!(
+                    f,
+                    "effort limits: [{}] N·m, REACHED {} times, first by joint {} at t = {} s;                      time at the limit per joint [{}] s",
+                    list(l),
+                    self.saturation.len(),
+                    first.joint,
+                    G(first.start),
+                    list(&self.saturated_time)
+                )?
+            }
+        }
         match &self.limit_violations {
             None => write!(f, "joint limits: none given"),
             Some(v) if v.is_empty() => write!(f, "joint limits: all joints stayed within"),
