@@ -5,10 +5,11 @@
 //!               [--gravity GX,GY,GZ] --states STATES.json [--pretty]
 //! cga-arm eval --paper-arm [--gravity GX,GY,GZ] --states STATES.json
 //! cga-arm simulate [--out DIR] [--duration SECONDS] [--config FILE.toml]
-//!                  [--controller super-twisting|computed-torque] [--no-figures]
+//!                  [--controller super-twisting|computed-torque|robust-super-twisting]
+//!                  [--no-figures]
 //!                  [--lock NAME=VALUE]... [--lock-others]
 //! cga-arm sweep [--runs N] [--out DIR] [--duration SECONDS] [--seed SEED] [--config FILE.toml]
-//!               [--lock NAME=VALUE]... [--lock-others]
+//!               [--controller NAME]... [--lock NAME=VALUE]... [--lock-others]
 //! cga-arm links --urdf FILE
 //! ```
 //!
@@ -22,7 +23,8 @@
 //! [`cga_robotics::scenario`] for the configuration) and writes `run.csv`, `config.toml` (the
 //! effective configuration: `--config DIR/config.toml` repeats the run), `summary.txt`,
 //! `summary.json` and the figures into `--out` (default `out/`), and prints the summary.
-//! `sweep` runs both controllers over randomised plants, disturbances and starts
+//! `sweep` runs the controllers (all, or those `--controller` names) over randomised plants,
+//! disturbances and starts
 //! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`.
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
@@ -77,6 +79,9 @@ enum ControllerArg {
     SuperTwisting,
     /// The computed-torque task-space PD baseline.
     ComputedTorque,
+    /// The robust super-twisting variant (conditioning-scheduled damping, bounded virtual
+    /// control, boundary layer).
+    RobustSuperTwisting,
 }
 
 impl From<ControllerArg> for ControllerKind {
@@ -84,6 +89,7 @@ impl From<ControllerArg> for ControllerKind {
         match c {
             ControllerArg::SuperTwisting => ControllerKind::SuperTwisting,
             ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
+            ControllerArg::RobustSuperTwisting => ControllerKind::RobustSuperTwisting,
         }
     }
 }
@@ -210,7 +216,7 @@ struct SimulateArgs {
 /// `sweep` options.
 #[derive(Debug, Args)]
 struct SweepArgs {
-    /// Number of randomised draws (each runs both controllers).
+    /// Number of randomised draws (each runs every selected controller).
     #[arg(long, value_name = "N", default_value_t = 32)]
     runs: usize,
     /// Output folder (created if needed).
@@ -230,6 +236,9 @@ struct SweepArgs {
     /// Base scenario (TOML) the draws modify [default: the paper's].
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
+    /// A controller to run on every draw (repeat for several) [default: all of them].
+    #[arg(long, value_enum)]
+    controller: Vec<ControllerArg>,
     #[command(flatten)]
     locks: LockArgs,
 }
@@ -614,21 +623,32 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
             message: "must be below 2^63".into(),
         });
     }
+    let mut controllers: Vec<ControllerKind> = Vec::new();
+    for &c in &args.controller {
+        let kind = ControllerKind::from(c);
+        if !controllers.contains(&kind) {
+            controllers.push(kind);
+        }
+    }
+    if controllers.is_empty() {
+        controllers = ControllerKind::ALL.to_vec();
+    }
     let opts = SweepOptions {
         runs: args.runs,
         duration: args.duration,
         seed: args.seed,
         base,
+        controllers,
         ..SweepOptions::default()
     };
-    let total = 2 * args.runs as u64;
+    let total = (opts.controllers.len() * args.runs) as u64;
     let terminal = std::io::stderr().is_terminal();
     let lines = ProgressLines::new(total, progress_interval());
     if !terminal {
         eprintln!(
             "sweep: {} draws × {} controllers of {} s each",
             args.runs,
-            ControllerKind::ALL.len(),
+            opts.controllers.len(),
             args.duration
         );
     }

@@ -1,4 +1,4 @@
-//! Monte-Carlo robustness study: both controllers over randomised plants, disturbances and
+//! Monte-Carlo robustness study: the controllers over randomised plants, disturbances and
 //! starts.
 //!
 //! Run `i` draws, from a generator seeded with `(seed, i)` (so a run does not depend on the
@@ -9,10 +9,12 @@
 //!   `[0, 2π)`;
 //! * the start offset from the exact IK solution, each joint uniform in `[−0.3, 0.3]` rad.
 //!
-//! Both controllers run each draw (the draws in parallel with rayon, each scenario built in
-//! its job and dropped after it, so memory does not grow with the number of runs); each gives
-//! a [`SweepRow`]: the parameters, RMS and max position and orientation errors for `t ≥ 2 s`,
-//! the peak torque and whether the run diverged. [`write_sweep_csv`] and [`write_sweep_plot`]
+//! Every selected controller ([`SweepOptions::controllers`], all of them by default) runs each
+//! draw (the draws in parallel with rayon, each scenario built in its job and dropped after
+//! it, so memory does not grow with the number of runs), with the base scenario's effort
+//! limits; each gives a [`SweepRow`]: the parameters, RMS and max position and orientation
+//! errors for `t ≥ 2 s`, the peak torque, the torque total variation per joint (the
+//! chattering), the time at an effort limit and whether the run diverged. [`write_sweep_csv`] and [`write_sweep_plot`]
 //! write `sweep.csv` (read back by [`read_sweep_csv`]) and `sweep.png` / `sweep.svg`;
 //! [`sweep_table`] is the printed summary.
 
@@ -91,7 +93,7 @@ impl Default for SweepRanges {
 /// Options of [`run_sweep`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepOptions {
-    /// Number of randomised draws (each runs both controllers).
+    /// Number of randomised draws (each runs every selected controller).
     pub runs: usize,
     /// Simulated time per run (s).
     pub duration: f64,
@@ -101,6 +103,8 @@ pub struct SweepOptions {
     pub base: ScenarioConfig,
     /// The ranges.
     pub ranges: SweepRanges,
+    /// The controllers each draw runs, in this order.
+    pub controllers: Vec<ControllerKind>,
 }
 
 impl Default for SweepOptions {
@@ -111,6 +115,7 @@ impl Default for SweepOptions {
             seed: 1,
             base: ScenarioConfig::default(),
             ranges: SweepRanges::default(),
+            controllers: ControllerKind::ALL.to_vec(),
         }
     }
 }
@@ -149,6 +154,10 @@ pub struct SweepRow {
     pub max_ang_deg: f64,
     /// Peak `|τ|` over the run and the joints (N·m).
     pub peak_tau: f64,
+    /// Torque total variation per joint, `Σ_k |τ_j(k+1) − τ_j(k)|` (N·m).
+    pub tau_total_variation: Vec<f64>,
+    /// Time at an effort limit, summed over the joints (s).
+    pub saturated_time: f64,
     /// Whether the run stopped early (divergence).
     pub diverged: bool,
     /// Why it stopped, if it did.
@@ -207,13 +216,16 @@ fn row_of(draw: &SweepDraw, controller: ControllerKind, rec: &RunRecord) -> Swee
         rms_ang_deg,
         max_ang_deg,
         peak_tau: s.peak_tau_overall,
+        tau_total_variation: s.tau_total_variation.clone(),
+        saturated_time: s.saturated_time.iter().sum(),
         diverged: rec.stopped.is_some(),
         stopped: rec.stopped.clone(),
     }
 }
 
-/// Runs every draw with both controllers, in parallel; `progress` is called after each
-/// simulation (from any thread). Rows come in draw order, super-twisting first. Each draw's
+/// Runs every draw with each of `opts.controllers`, in parallel; `progress` is called after
+/// each simulation (from any thread). Rows come in draw order, the controllers in
+/// `opts.controllers`' order. Each draw's
 /// scenario is built in its job and dropped after it: memory holds the rows and one scenario
 /// per thread, whatever `opts.runs`.
 pub fn run_sweep(
@@ -237,11 +249,15 @@ pub fn run_sweep(
             let mut s = Scenario::new(draw_config(opts, d))
                 .map_err(|source| SweepError::Draw { run: d.run, source })?;
             s.set_record_skeleton(false);
-            Ok(ControllerKind::ALL.map(|kind| {
-                let rec = s.run_with(kind);
-                progress();
-                row_of(d, kind, &rec)
-            }))
+            Ok(opts
+                .controllers
+                .iter()
+                .map(|&kind| {
+                    let rec = s.run_with(kind);
+                    progress();
+                    row_of(d, kind, &rec)
+                })
+                .collect::<Vec<_>>())
         })
         .collect::<Result<Vec<_>, SweepError>>()?;
     Ok(per_draw.into_iter().flatten().collect())
@@ -249,7 +265,8 @@ pub fn run_sweep(
 
 /// The header of `sweep.csv` for `n` joints: `run,controller,mass_scale,inertia_scale,
 /// disturbance_amplitude,disturbance_phase,offset1..offsetn,rms_pos_cm,max_pos_cm,rms_ang_deg,
-/// max_ang_deg,peak_tau,diverged,stopped`.
+/// max_ang_deg,peak_tau,tv1..tvn,saturated_time,diverged,stopped` (`tv`: the torque total
+/// variation per joint, N·m; `saturated_time`: s at an effort limit, all joints).
 pub fn sweep_csv_header(n: usize) -> Vec<String> {
     let mut h: Vec<String> = [
         "run",
@@ -269,11 +286,11 @@ pub fn sweep_csv_header(n: usize) -> Vec<String> {
             "rms_ang_deg",
             "max_ang_deg",
             "peak_tau",
-            "diverged",
-            "stopped",
         ]
         .map(String::from),
     );
+    h.extend((1..=n).map(|j| format!("tv{j}")));
+    h.extend(["saturated_time", "diverged", "stopped"].map(String::from));
     h
 }
 
@@ -315,6 +332,8 @@ fn write_rows(path: &Path, rows: &[SweepRow]) -> Result<(), csv::Error> {
                 r.max_ang_deg,
                 r.peak_tau,
             ])
+            .chain(&r.tau_total_variation)
+            .chain(&[r.saturated_time])
             .map(|x| x.to_string()),
         );
         rec.push(r.diverged.to_string());
@@ -343,7 +362,7 @@ pub fn read_sweep_csv(path: &Path) -> Result<Vec<SweepRow>, SweepError> {
         .map_err(err)?;
     let header: Vec<String> = r.headers().map_err(err)?.iter().map(String::from).collect();
     let fixed = sweep_csv_header(0).len();
-    let n = header.len().saturating_sub(fixed);
+    let n = header.len().saturating_sub(fixed) / 2;
     let expected = sweep_csv_header(n);
     if header != expected {
         return Err(parse(
@@ -370,21 +389,22 @@ pub fn read_sweep_csv(path: &Path) -> Result<Vec<SweepRow>, SweepError> {
         let run = rec[0]
             .parse()
             .map_err(|_| parse(line, format!("column `run`: `{}` is not an index", &rec[0])))?;
-        let controller = match &rec[1] {
-            "super-twisting" => ControllerKind::SuperTwisting,
-            "computed-torque" => ControllerKind::ComputedTorque,
-            other => {
-                return Err(parse(
-                    line,
-                    format!(
-                        "column `controller`: `{other}`, expected super-twisting or computed-torque"
-                    ),
-                ))
-            }
-        };
+        let controller = ControllerKind::from_name(&rec[1]).ok_or_else(|| {
+            let names: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.as_str()).collect();
+            parse(
+                line,
+                format!(
+                    "column `controller`: `{}`, expected one of {}",
+                    &rec[1],
+                    names.join(", ")
+                ),
+            )
+        })?;
         let offset = (0..n).map(|j| num(6 + j)).collect::<Result<_, _>>()?;
         let k = 6 + n;
-        let diverged = match &rec[k + 5] {
+        let tau_total_variation = (0..n).map(|j| num(k + 5 + j)).collect::<Result<_, _>>()?;
+        let saturated_time = num(k + 5 + n)?;
+        let diverged = match &rec[k + 6 + n] {
             "true" => true,
             "false" => false,
             other => {
@@ -409,8 +429,10 @@ pub fn read_sweep_csv(path: &Path) -> Result<Vec<SweepRow>, SweepError> {
             rms_ang_deg: num(k + 2)?,
             max_ang_deg: num(k + 3)?,
             peak_tau: num(k + 4)?,
+            tau_total_variation,
+            saturated_time,
             diverged,
-            stopped: Some(rec[k + 6].to_owned()).filter(|s| !s.is_empty()),
+            stopped: Some(rec[k + 7 + n].to_owned()).filter(|s| !s.is_empty()),
         });
     }
     Ok(rows)
@@ -462,12 +484,13 @@ impl Spread {
 }
 
 /// The printed table: per controller, the spread of the errors after 2 s, the peak torque
-/// and the number of diverged runs.
+/// and the number of diverged runs; then per controller the median torque total variation
+/// per joint (the chattering) and how many runs reached an effort limit, for how long.
 pub fn sweep_table(rows: &[SweepRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<16} {:>5} {:>8}   {:>23}   {:>23}   {:>9}   {:>9}",
+        "{:<22} {:>5} {:>8}   {:>23}   {:>23}   {:>9}   {:>9}",
         "controller",
         "runs",
         "diverged",
@@ -478,26 +501,27 @@ pub fn sweep_table(rows: &[SweepRow]) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<16} {:>5} {:>8}   {:>11} {:>11}   {:>11} {:>11}   {:>9}   {:>9}",
+        "{:<22} {:>5} {:>8}   {:>11} {:>11}   {:>11} {:>11}   {:>9}   {:>9}",
         "", "", "", "median", "worst", "median", "worst", "median", "worst"
     );
-    for kind in ControllerKind::ALL {
+    let kinds: Vec<ControllerKind> = ControllerKind::ALL
+        .into_iter()
+        .filter(|k| rows.iter().any(|r| r.controller == *k))
+        .collect();
+    let f = |x: Option<Spread>, g: fn(&Spread) -> f64| {
+        x.map_or("-".to_owned(), |x| format!("{:.3e}", g(&x)))
+    };
+    for &kind in &kinds {
         let sel: Vec<&SweepRow> = rows.iter().filter(|r| r.controller == kind).collect();
-        if sel.is_empty() {
-            continue;
-        }
         let ok = || sel.iter().filter(|r| !r.diverged);
         let div = sel.len() - ok().count();
         let p = Spread::of(ok().map(|r| r.max_pos_cm));
         let a = Spread::of(ok().map(|r| r.max_ang_deg));
         let rp = Spread::of(ok().map(|r| r.rms_pos_cm));
         let t = Spread::of(ok().map(|r| r.peak_tau));
-        let f = |x: Option<Spread>, g: fn(&Spread) -> f64| {
-            x.map_or("-".to_owned(), |x| format!("{:.3e}", g(&x)))
-        };
         let _ = writeln!(
             s,
-            "{:<16} {:>5} {:>8}   {:>11} {:>11}   {:>11} {:>11}   {:>9}   {:>9}",
+            "{:<22} {:>5} {:>8}   {:>11} {:>11}   {:>11} {:>11}   {:>9}   {:>9}",
             kind.as_str(),
             sel.len(),
             div,
@@ -507,6 +531,44 @@ pub fn sweep_table(rows: &[SweepRow]) -> String {
             f(a, |x| x.max),
             f(rp, |x| x.median),
             t.map_or("-".to_owned(), |x| format!("{:.3}", x.max)),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\ntorque total variation per joint (N·m), median over the completed runs; runs at an \
+         effort limit"
+    );
+    for &kind in &kinds {
+        let sel: Vec<&SweepRow> = rows.iter().filter(|r| r.controller == kind).collect();
+        let n = sel.first().map_or(0, |r| r.tau_total_variation.len());
+        let tv: Vec<String> = (0..n)
+            .map(|j| {
+                let sp = Spread::of(
+                    sel.iter()
+                        .filter(|r| !r.diverged)
+                        .map(|r| r.tau_total_variation[j]),
+                );
+                sp.map_or("-".to_owned(), |x| format!("{:.3e}", x.median))
+            })
+            .collect();
+        let hit: Vec<f64> = sel
+            .iter()
+            .map(|r| r.saturated_time)
+            .filter(|t| *t > 0.0)
+            .collect();
+        let longest = hit.iter().copied().fold(0.0_f64, f64::max);
+        let _ = writeln!(
+            s,
+            "{:<22} [{}]; {} of {} runs reached a limit{}",
+            kind.as_str(),
+            tv.join(", "),
+            hit.len(),
+            sel.len(),
+            if hit.is_empty() {
+                String::new()
+            } else {
+                format!(" (longest {longest:.3} s, all joints)")
+            }
         );
     }
     s
@@ -541,7 +603,17 @@ fn tick(y: f64) -> String {
     }
 }
 
-const COLORS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+/// One colour per [`ControllerKind::ALL`] entry.
+const COLORS: [RGBColor; 3] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+];
+
+fn color_of(kind: ControllerKind) -> RGBColor {
+    let i = ControllerKind::ALL.iter().position(|k| *k == kind);
+    COLORS[i.unwrap_or(0) % COLORS.len()]
+}
 
 type PanelValue = fn(&SweepRow) -> f64;
 
@@ -569,11 +641,18 @@ fn draw_sweep<DB: DrawingBackend>(
             (FONT, px(17) as f64).into_font(),
         ))
         .map_err(err)?;
-    let panels = body.split_evenly((1, 3));
-    let specs: [(&str, PanelValue); 3] = [
+    let kinds: Vec<ControllerKind> = ControllerKind::ALL
+        .into_iter()
+        .filter(|k| rows.iter().any(|r| r.controller == *k))
+        .collect();
+    let panels = body.split_evenly((2, 2));
+    let specs: [(&str, PanelValue); 4] = [
         ("max position error, t ≥ 2 s (cm)", |r| r.max_pos_cm),
         ("max orientation error, t ≥ 2 s (°)", |r| r.max_ang_deg),
         ("peak |τ| (N·m)", |r| r.peak_tau),
+        ("torque total variation, sum over the joints (N·m)", |r| {
+            r.tau_total_variation.iter().sum()
+        }),
     ];
     for (area, (label, value)) in panels.iter().zip(specs) {
         let vals: Vec<f64> = rows
@@ -595,9 +674,9 @@ fn draw_sweep<DB: DrawingBackend>(
             .caption(label, (FONT, px(15) as f64))
             .x_label_area_size(px(46))
             .y_label_area_size(px(70))
-            .build_cartesian_2d(0.0..2.0_f64, (lo..hi).log_scale())
+            .build_cartesian_2d(0.0..kinds.len().max(1) as f64, (lo..hi).log_scale())
             .map_err(err)?;
-        let names: Vec<String> = ControllerKind::ALL
+        let names: Vec<String> = kinds
             .iter()
             .map(|k| {
                 let div = rows
@@ -629,13 +708,13 @@ fn draw_sweep<DB: DrawingBackend>(
                 (x, y + px(12) as i32),
                 (FONT, px(14) as f64)
                     .into_font()
-                    .color(&COLORS[ci])
+                    .color(&color_of(kinds[ci]))
                     .pos(Pos::new(HPos::Center, VPos::Top)),
             ))
             .map_err(err)?;
         }
-        for (ci, kind) in ControllerKind::ALL.iter().enumerate() {
-            let c = COLORS[ci];
+        for (ci, kind) in kinds.iter().enumerate() {
+            let c = color_of(*kind);
             let xc = ci as f64 + 0.5;
             let pts: Vec<(usize, f64)> = rows
                 .iter()
@@ -684,12 +763,12 @@ fn draw_sweep<DB: DrawingBackend>(
 }
 
 /// Writes `sweep.png` and `sweep.svg` into `dir`: per panel (max position error, max
-/// orientation error for `t ≥ 2 s`, peak torque) a box (quartiles, median, extremes) and the
+/// orientation error for `t ≥ 2 s`, peak torque, torque total variation) a box (quartiles, median, extremes) and the
 /// runs as points, per controller, log scale. Returns the files written; each is written
 /// whole or not at all, like [`write_sweep_csv`].
 pub fn write_sweep_plot(dir: &Path, rows: &[SweepRow]) -> Result<Vec<PathBuf>, PlotError> {
     ensure_font()?;
-    let (w, h) = (1500_u32, 560_u32);
+    let (w, h) = (1500_u32, 1000_u32);
     let draw_err = |path: &Path, e: &dyn std::fmt::Display| PlotError::Draw {
         path: path.to_path_buf(),
         message: e.to_string(),

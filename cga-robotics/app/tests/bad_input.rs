@@ -549,13 +549,13 @@ fn sweep_prints_progress_lines_when_stderr_is_not_a_terminal() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let err = text(&o.stderr);
     assert!(
-        err.contains("sweep: 2 draws × 2 controllers of 0.2 s each"),
+        err.contains("sweep: 2 draws × 3 controllers of 0.2 s each"),
         "{err}"
     );
-    for k in 1..=4 {
-        assert!(err.contains(&format!("sweep: {k}/4 simulations")), "{err}");
+    for k in 1..=6 {
+        assert!(err.contains(&format!("sweep: {k}/6 simulations")), "{err}");
     }
     let rows = cga_arm::sweep::read_sweep_csv(&dir.join("sweep.csv")).unwrap();
-    assert_eq!(rows.len(), 4);
+    assert_eq!(rows.len(), 6);
     let _ = std::fs::remove_dir_all(&dir);
 }

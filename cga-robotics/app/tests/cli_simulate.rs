@@ -205,10 +205,12 @@ fn sweep_writes_csv_and_figure() {
     assert!(stdout.contains("super-twisting") && stdout.contains("computed-torque"));
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), 1 + 4);
+    assert_eq!(lines.len(), 1 + 6);
     assert!(lines[0].starts_with("run,controller,mass_scale,inertia_scale,"));
-    assert!(lines[0]
-        .ends_with(",rms_pos_cm,max_pos_cm,rms_ang_deg,max_ang_deg,peak_tau,diverged,stopped"));
+    assert!(lines[0].ends_with(
+        ",rms_pos_cm,max_pos_cm,rms_ang_deg,max_ang_deg,peak_tau,tv1,tv2,tv3,tv4,tv5,\
+         saturated_time,diverged,stopped"
+    ));
     for f in ["sweep.png", "sweep.svg"] {
         assert!(dir.join(f).is_file(), "{f}");
     }

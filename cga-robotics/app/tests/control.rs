@@ -207,6 +207,13 @@ fn controller_steps_do_not_allocate() {
     no_alloc_steps(&mut st);
     let mut pd = ComputedTorquePd::new(&model, PdGains::default(), Reference::paper());
     no_alloc_steps(&mut pd);
+    let mut robust = cga_robotics::control::RobustSuperTwisting::new(
+        &model,
+        cga_robotics::control::RobustGains::default(),
+        Reference::paper(),
+    );
+    robust.set_effort_limits(&[10.0; 5]).unwrap();
+    no_alloc_steps(&mut robust);
 }
 
 #[test]
@@ -239,6 +246,7 @@ fn controller_internals_are_exposed() {
 fn divergence_is_detected_and_the_record_kept() {
     let s = scenario(|c| {
         c.duration = 2.0;
+        c.saturation.model_effort = false;
         c.super_twisting.sigma = 1e9;
         c.super_twisting.k1 = vec![1e6; 6];
     });
@@ -523,7 +531,7 @@ fn bad_configurations_name_the_field() {
 }
 
 #[test]
-fn sweep_is_deterministic_and_covers_both_controllers() {
+fn sweep_is_deterministic_and_covers_every_controller() {
     use cga_arm::sweep::{run_sweep, sweep_draws, sweep_table, SweepOptions};
     let opts = SweepOptions {
         runs: 2,
@@ -542,14 +550,26 @@ fn sweep_is_deterministic_and_covers_both_controllers() {
         count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     };
     let a = run_sweep(&opts, &tick).unwrap();
-    assert_eq!(count.into_inner(), 4);
-    assert_eq!(a.len(), 4);
+    assert_eq!(count.into_inner(), 6);
+    assert_eq!(a.len(), 6);
     assert_eq!(a[0].controller, ControllerKind::SuperTwisting);
     assert_eq!(a[1].controller, ControllerKind::ComputedTorque);
+    assert_eq!(a[2].controller, ControllerKind::RobustSuperTwisting);
+    assert!(a.iter().all(|r| r.tau_total_variation.len() == 5
+        && r.tau_total_variation.iter().all(|tv| *tv > 0.0)));
     assert!(a.iter().all(|r| !r.diverged && r.max_pos_cm.is_finite()));
     assert_eq!(a, run_sweep(&opts, &|| {}).unwrap());
     let table = sweep_table(&a);
     assert!(table.contains("super-twisting") && table.contains("computed-torque"));
+    assert!(table.contains("robust-super-twisting") && table.contains("total variation"));
+    // a subset of the controllers, in the order given
+    let only = SweepOptions {
+        controllers: vec![ControllerKind::RobustSuperTwisting],
+        ..opts.clone()
+    };
+    let b = run_sweep(&only, &|| {}).unwrap();
+    assert_eq!(b.len(), 2);
+    assert_eq!(b[0], a[2]);
 }
 
 #[test]
@@ -571,6 +591,8 @@ fn sweep_csv_round_trips_at_full_precision_and_checks_its_header() {
         rms_ang_deg: 0.1 + 0.2,
         max_ang_deg: x / 11.0,
         peak_tau: 123_456.789_012_345_67,
+        tau_total_variation: vec![x, 1e-7, 3.0, 0.0, 1.0 / 7.0],
+        saturated_time: x * 1e-3,
         diverged: stopped.is_some(),
         stopped: stopped.map(str::to_owned),
     };
@@ -582,6 +604,7 @@ fn sweep_csv_round_trips_at_full_precision_and_checks_its_header() {
             1.2999999999999998,
             Some("diverged at t = 1 s: joint 2, \"rate\" 3e2"),
         ),
+        row(1, ControllerKind::RobustSuperTwisting, 0.25, None),
     ];
     let path = dir.join("sweep.csv");
     write_sweep_csv(&path, &rows).unwrap();

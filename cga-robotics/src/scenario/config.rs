@@ -1,6 +1,6 @@
 //! The scenario file: [`ScenarioConfig`], its parts and its validation ([`ConfigError`]).
 
-use crate::control::{IkError, PdGains, Reference, SuperTwistingGains};
+use crate::control::{IkError, PdGains, Reference, RobustGains, SuperTwistingGains};
 use crate::model::ModelError;
 use crate::simulation::{Disturbance, Integrator, SimulationOptions};
 use crate::urdf::UrdfOptions;
@@ -19,21 +19,32 @@ pub enum ControllerKind {
     SuperTwisting,
     /// The computed-torque task-space PD baseline.
     ComputedTorque,
+    /// The robust super-twisting variant
+    /// ([`RobustSuperTwisting`](crate::control::RobustSuperTwisting)).
+    RobustSuperTwisting,
 }
 
 impl ControllerKind {
-    /// Both, in display order.
-    pub const ALL: [ControllerKind; 2] = [
+    /// Every controller, in display order.
+    pub const ALL: [ControllerKind; 3] = [
         ControllerKind::SuperTwisting,
         ControllerKind::ComputedTorque,
+        ControllerKind::RobustSuperTwisting,
     ];
 
-    /// The configuration name (`super-twisting`, `computed-torque`).
+    /// The configuration name (`super-twisting`, `computed-torque`,
+    /// `robust-super-twisting`).
     pub fn as_str(self) -> &'static str {
         match self {
             ControllerKind::SuperTwisting => "super-twisting",
             ControllerKind::ComputedTorque => "computed-torque",
+            ControllerKind::RobustSuperTwisting => "robust-super-twisting",
         }
+    }
+
+    /// The kind of a configuration name ([`ControllerKind::as_str`]).
+    pub fn from_name(name: &str) -> Option<ControllerKind> {
+        ControllerKind::ALL.into_iter().find(|k| k.as_str() == name)
     }
 }
 
@@ -204,6 +215,48 @@ impl Default for ComputedTorqueConfig {
     }
 }
 
+/// `[robust_super_twisting]`: the gains of the robust super-twisting variant (see
+/// [`RobustGains`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobustConfig {
+    /// `k1`, 6 entries.
+    pub k1: Vec<f64>,
+    /// `σ`.
+    pub sigma: f64,
+    /// `ρ`.
+    pub rho: f64,
+    /// `Σ` (`μ̇ = −Σ sat(s/φ)`).
+    pub big_sigma: f64,
+    /// `λ0`, the damping away from a rank drop.
+    pub lambda: f64,
+    /// `λ_max`, the damping added at a rank drop.
+    pub lambda_max: f64,
+    /// `ε`, the singular value below which the damping grows.
+    pub sigma_threshold: f64,
+    /// The bound on the virtual control's joint rates (rad/s).
+    pub max_rate: f64,
+    /// `φ`, the boundary layer on `s` (rad/s; 0 for `sign(s)`).
+    pub boundary_layer: f64,
+}
+
+impl Default for RobustConfig {
+    fn default() -> Self {
+        let g = RobustGains::default();
+        RobustConfig {
+            k1: g.k1.to_vec(),
+            sigma: g.sigma,
+            rho: g.rho,
+            big_sigma: g.big_sigma,
+            lambda: g.lambda,
+            lambda_max: g.lambda_max,
+            sigma_threshold: g.sigma_threshold,
+            max_rate: g.max_rate,
+            boundary_layer: g.boundary_layer,
+        }
+    }
+}
+
 /// `[reference]`: see [`Reference`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -281,12 +334,24 @@ pub struct NoiseConfig {
     pub qd_std: f64,
 }
 
-/// `[saturation]`.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+/// `[saturation]`: the actuator effort limits every controller honours.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SaturationConfig {
     /// Torque limits (N·m): empty, one for all joints, or one per joint.
     pub torque_limit: Vec<f64>,
+    /// Whether the robot's own effort limits (the URDF's `effort`; 10 N·m per joint for the
+    /// paper arm) apply too (the tighter of the two wins).
+    pub model_effort: bool,
+}
+
+impl Default for SaturationConfig {
+    fn default() -> Self {
+        SaturationConfig {
+            torque_limit: Vec::new(),
+            model_effort: true,
+        }
+    }
 }
 
 /// `[divergence]`.
@@ -347,6 +412,8 @@ pub struct ScenarioConfig {
     pub super_twisting: SuperTwistingConfig,
     /// Computed-torque gains.
     pub computed_torque: ComputedTorqueConfig,
+    /// Robust super-twisting gains.
+    pub robust_super_twisting: RobustConfig,
     /// The pose reference.
     pub reference: ReferenceConfig,
     /// The start state.
@@ -378,6 +445,7 @@ impl Default for ScenarioConfig {
             robot: RobotSpec::default(),
             super_twisting: SuperTwistingConfig::default(),
             computed_torque: ComputedTorqueConfig::default(),
+            robust_super_twisting: RobustConfig::default(),
             reference: ReferenceConfig::default(),
             initial: InitialConfig::default(),
             mismatch: MismatchConfig::default(),
@@ -624,6 +692,24 @@ impl ScenarioConfig {
         check_nonneg_vec("computed_torque.kp", &pd.kp, 6)?;
         check_nonneg_vec("computed_torque.kd", &pd.kd, 6)?;
         check_nonneg("computed_torque.lambda", pd.lambda)?;
+        let rb = &self.robust_super_twisting;
+        check_nonneg_vec("robust_super_twisting.k1", &rb.k1, 6)?;
+        check_nonneg("robust_super_twisting.sigma", rb.sigma)?;
+        if !(rb.rho.is_finite() && rb.rho > 0.0 && rb.rho <= 1.0) {
+            return Err(invalid(
+                "robust_super_twisting.rho",
+                format!("must be in (0, 1] (0.5 for super-twisting), got {}", rb.rho),
+            ));
+        }
+        check_nonneg("robust_super_twisting.big_sigma", rb.big_sigma)?;
+        check_nonneg("robust_super_twisting.lambda", rb.lambda)?;
+        check_nonneg("robust_super_twisting.lambda_max", rb.lambda_max)?;
+        check_nonneg(
+            "robust_super_twisting.sigma_threshold",
+            rb.sigma_threshold,
+        )?;
+        check_positive("robust_super_twisting.max_rate", rb.max_rate)?;
+        check_nonneg("robust_super_twisting.boundary_layer", rb.boundary_layer)?;
         let r = &self.reference;
         check_vec("reference.center", &r.center, 3)?;
         check_vec("reference.cos_amplitude", &r.cos_amplitude, 3)?;
@@ -693,6 +779,22 @@ impl ScenarioConfig {
             rho: s.rho,
             big_sigma: s.big_sigma,
             lambda: s.lambda,
+        }
+    }
+
+    /// The robust super-twisting gains (after [`ScenarioConfig::validate`]).
+    pub fn robust_gains(&self) -> RobustGains {
+        let r = &self.robust_super_twisting;
+        RobustGains {
+            k1: arr(&r.k1),
+            sigma: r.sigma,
+            rho: r.rho,
+            big_sigma: r.big_sigma,
+            lambda: r.lambda,
+            lambda_max: r.lambda_max,
+            sigma_threshold: r.sigma_threshold,
+            max_rate: r.max_rate,
+            boundary_layer: r.boundary_layer,
         }
     }
 

@@ -5,11 +5,11 @@
 //! super-twisting controller with `k1 = [7, 7, 5, 21, 22, 24]`, `σ = 80`, `ρ = 0.5`, `Σ = 6`,
 //! `λ = 1e-3`, the reference `[7 cos 2t, 24, 14 + 5 sin 2t]` cm with the orientation
 //! `(0, 1, −1)/√2`, the start `q(0)` = exact IK at `t = 0` plus `0.2·(1, −1, 1, −1, 1)` rad,
-//! 10 s at 1 kHz with a 1 ms RK4 plant step, nominal model, no disturbance, noise or
-//! saturation. In TOML (every field optional; the defaults shown):
+//! 10 s at 1 kHz with a 1 ms RK4 plant step, nominal model, no disturbance or noise, and the
+//! arm's effort limits (10 N·m per joint, never reached in this run). In TOML (every field optional; the defaults shown):
 //!
 //! ```toml
-//! controller = "super-twisting"   # or "computed-torque"
+//! controller = "super-twisting"   # or "computed-torque", "robust-super-twisting"
 //! duration = 10.0                 # s
 //! control_period = 0.001          # s
 //! plant_step = 0.001              # s, ≤ control_period
@@ -23,6 +23,17 @@
 //! rho = 0.5
 //! big_sigma = 6.0                 # Σ in μ̇ = −Σ sign(s)
 //! lambda = 0.001                  # damping of J⁺
+//!
+//! [robust_super_twisting]         # the robust variant (control::RobustSuperTwisting)
+//! k1 = [7.0, 7.0, 5.0, 21.0, 22.0, 24.0]
+//! sigma = 80.0
+//! rho = 0.5
+//! big_sigma = 30.0
+//! lambda = 0.001                  # damping of J⁺ away from a rank drop
+//! lambda_max = 0.05               # damping added at a rank drop
+//! sigma_threshold = 0.05          # the pose Jacobian's singular value below which it grows
+//! max_rate = 10.0                 # rad/s, bound on the virtual control
+//! boundary_layer = 0.005          # rad/s, sat(s/φ) for sign(s)
 //!
 //! [computed_torque]
 //! kp = [400.0, 400.0, 400.0, 400.0, 400.0, 400.0]
@@ -58,6 +69,7 @@
 //!
 //! [saturation]
 //! torque_limit = []               # N·m: none, one for all joints, or one per joint
+//! model_effort = true             # the robot's effort limits too (URDF `effort`; 10 N·m on the paper arm)
 //!
 //! [divergence]
 //! max_joint_rate = 200.0          # rad/s

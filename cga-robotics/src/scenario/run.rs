@@ -5,14 +5,15 @@ use super::config::{
 };
 use crate::chain::{Chain, JointKind};
 use crate::control::{
-    paper_offset, pose_ik, ComputedTorquePd, Controller, SuperTwistingController,
+    paper_offset, pose_ik, ComputedTorquePd, Controller, RobustSuperTwisting,
+    SuperTwistingController,
     PAPER_IK_SEED_DEG, POSITION_SCALE,
 };
 use crate::ik::IkError;
 use crate::model::{Model, ModelError, STANDARD_GRAVITY};
 use crate::record::{RunRecord, Summary};
 use crate::simulation::{
-    scaled_model, simulate, too_much_work_message, Integrator, Noise, SimulationError,
+    effort_limits, scaled_model, simulate, too_much_work_message, Integrator, Noise, SimulationError,
     SimulationOptions, WorkLimits,
 };
 use nalgebra::Vector3;
@@ -29,6 +30,7 @@ pub struct Scenario {
     q0: Vec<f64>,
     qd0: Vec<f64>,
     options: SimulationOptions,
+    effort: Vec<f64>,
 }
 
 /// The largest `run.csv` a scenario may write (estimated, bytes): 1 GiB.
@@ -103,6 +105,11 @@ impl Scenario {
             }
         };
         let model = Model::from_chain(&chain, gravity)?;
+        let effort = if config.saturation.model_effort {
+            effort_limits(&chain)
+        } else {
+            vec![f64::INFINITY; model.nq()]
+        };
         let plant = scaled_model(
             &chain,
             gravity,
@@ -227,7 +234,15 @@ impl Scenario {
             q0,
             qd0,
             options,
+            effort,
         })
+    }
+
+    /// The robot's effort limits every controller of this scenario gets (N·m or N per joint,
+    /// infinity where none; all infinite with `saturation.model_effort = false`); the run
+    /// also applies `saturation.torque_limit`.
+    pub fn effort_limits(&self) -> &[f64] {
+        &self.effort
     }
 
     /// The effective configuration: every default resolved (writing it out repeats the run).
@@ -271,10 +286,11 @@ impl Scenario {
         self.controller_of(self.config.controller)
     }
 
-    /// A fresh controller of the given kind with this scenario's gains and reference.
+    /// A fresh controller of the given kind with this scenario's gains, reference and effort
+    /// limits ([`Scenario::effort_limits`]).
     pub fn controller_of(&self, kind: ControllerKind) -> Box<dyn Controller> {
         let r = self.config.reference();
-        match kind {
+        let mut c: Box<dyn Controller> = match kind {
             ControllerKind::SuperTwisting => Box::new(SuperTwistingController::new(
                 &self.model,
                 self.config.super_twisting_gains(),
@@ -285,7 +301,17 @@ impl Scenario {
                 self.config.pd_gains(),
                 r,
             )),
+            ControllerKind::RobustSuperTwisting => Box::new(RobustSuperTwisting::new(
+                &self.model,
+                self.config.robust_gains(),
+                r,
+            )),
+        };
+        // One positive or infinite limit per coordinate (`effort_limits` of the chain).
+        if c.set_effort_limits(&self.effort).is_err() {
+            unreachable!("the chain's effort limits are positive or infinite");
         }
+        c
     }
 
     /// Runs the configured controller.
