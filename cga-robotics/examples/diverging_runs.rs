@@ -70,7 +70,14 @@ fn run(model: &Model, d: &Draw) -> RunRecord {
         ..SimulationOptions::default()
     };
     let n = model.nq();
-    simulate(&plant, &mut c as &mut dyn Controller, &q0, &vec![0.0; n], &opts).expect("run")
+    simulate(
+        &plant,
+        &mut c as &mut dyn Controller,
+        &q0,
+        &vec![0.0; n],
+        &opts,
+    )
+    .expect("run")
 }
 
 /// The singular values of the pose Jacobian (cm rows) at `q`, descending.
@@ -151,7 +158,11 @@ fn main() {
         );
         for k in 0..rec.len() {
             let s = singular_values(&model, &mut data, &rec.q[k]);
-            let x3: Vec<f64> = rec.qd[k].iter().zip(&rec.s[k]).map(|(v, s)| v - s).collect();
+            let x3: Vec<f64> = rec.qd[k]
+                .iter()
+                .zip(&rec.s[k])
+                .map(|(v, s)| v - s)
+                .collect();
             let q = &rec.q[k];
             println!(
                 "{r},{:.4},{:.4},{:.4},{},{:.5e},{:.5e},{:.5e},{:.5e},{:.5e},{:.5e},{:.5e},{:.5e},\

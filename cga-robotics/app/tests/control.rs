@@ -555,8 +555,10 @@ fn sweep_is_deterministic_and_covers_every_controller() {
     assert_eq!(a[0].controller, ControllerKind::SuperTwisting);
     assert_eq!(a[1].controller, ControllerKind::ComputedTorque);
     assert_eq!(a[2].controller, ControllerKind::RobustSuperTwisting);
-    assert!(a.iter().all(|r| r.tau_total_variation.len() == 5
-        && r.tau_total_variation.iter().all(|tv| *tv > 0.0)));
+    assert!(a
+        .iter()
+        .all(|r| r.tau_total_variation.len() == 5
+            && r.tau_total_variation.iter().all(|tv| *tv > 0.0)));
     assert!(a.iter().all(|r| !r.diverged && r.max_pos_cm.is_finite()));
     assert_eq!(a, run_sweep(&opts, &|| {}).unwrap());
     let table = sweep_table(&a);

@@ -21,7 +21,10 @@ fn max_pos_after_2s(rec: &RunRecord) -> f64 {
 }
 
 fn peak_tau(rec: &RunRecord) -> f64 {
-    rec.tau.iter().flatten().fold(0.0_f64, |m, t| m.max(t.abs()))
+    rec.tau
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |m, t| m.max(t.abs()))
 }
 
 /// Draw `run` of `cga-arm sweep`'s default distribution and seed, `duration` s long.
@@ -80,7 +83,11 @@ fn no_controller_passes_an_effort_limit_and_the_record_says_when() {
         let mut at_limit = [0usize; 5];
         for (k, tau) in rec.tau.iter().enumerate() {
             for j in 0..5 {
-                assert!(tau[j].abs() <= limits[j], "{kind}: joint {} at sample {k}", j + 1);
+                assert!(
+                    tau[j].abs() <= limits[j],
+                    "{kind}: joint {} at sample {k}",
+                    j + 1
+                );
                 if tau[j].abs() == limits[j] && k + 1 < rec.len() {
                     at_limit[j] += 1;
                 }
@@ -101,10 +108,7 @@ fn no_controller_passes_an_effort_limit_and_the_record_says_when() {
         }
         let first = rec.saturation.first().expect("a span");
         assert_eq!(first.start, 0.0, "{kind}");
-        assert!(rec
-            .saturation
-            .windows(2)
-            .all(|w| w[0].start <= w[1].start));
+        assert!(rec.saturation.windows(2).all(|w| w[0].start <= w[1].start));
         assert!(sum.to_string().contains("effort limits"), "{kind}");
     }
 }
@@ -193,7 +197,10 @@ fn the_robust_controller_damps_at_the_wrist_singularity() {
     assert_eq!(damping_regular, gains.lambda);
     assert!(c.conditioning() < 1e-6, "{}", c.conditioning());
     assert!((c.damping() - gains.lambda.hypot(gains.lambda_max)).abs() < 1e-9);
-    assert!(c.x3_ref().iter().all(|v| v.abs() <= gains.max_rate * (1.0 + 1e-12)));
+    assert!(c
+        .x3_ref()
+        .iter()
+        .all(|v| v.abs() <= gains.max_rate * (1.0 + 1e-12)));
     // the singular value against nalgebra's SVD
     let mut data = model.data();
     cga_robotics::forward_kinematics::forward_kinematics(&model, &mut data, &regular);
@@ -201,10 +208,17 @@ fn the_robust_controller_damps_at_the_wrist_singularity() {
     cga_robotics::jacobian::pose_jacobian(&mut data, 100.0);
     let j = data.pose_jacobian().clone();
     let svd = j.clone().svd(false, false);
-    let smallest = svd.singular_values.iter().copied().fold(f64::INFINITY, f64::min);
+    let smallest = svd
+        .singular_values
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
     let z = data.tool_z_axis();
     let ours = pose_singular_value(&j, &[z.x, z.y, z.z]);
-    assert!((ours - smallest).abs() < 1e-9 * svd.singular_values.max(), "{ours} {smallest}");
+    assert!(
+        (ours - smallest).abs() < 1e-9 * svd.singular_values.max(),
+        "{ours} {smallest}"
+    );
 }
 
 #[test]
@@ -213,10 +227,15 @@ fn bad_effort_limits_are_refused_naming_the_joint() {
     let mut c = RobustSuperTwisting::new(&model, RobustGains::default(), Reference::paper());
     let e = c.set_effort_limits(&[1.0; 4]).unwrap_err();
     assert!(e.to_string().contains("4 entries for 5 joints"), "{e}");
-    let e = c.set_effort_limits(&[1.0, 1.0, -2.0, 1.0, 1.0]).unwrap_err();
+    let e = c
+        .set_effort_limits(&[1.0, 1.0, -2.0, 1.0, 1.0])
+        .unwrap_err();
     assert!(e.to_string().contains("joint 3"), "{e}");
-    assert!(c.set_effort_limits(&[1.0, 1.0, f64::NAN, 1.0, 1.0]).is_err());
+    assert!(c
+        .set_effort_limits(&[1.0, 1.0, f64::NAN, 1.0, 1.0])
+        .is_err());
     assert_eq!(c.effort_limits(), [f64::INFINITY; 5]);
-    c.set_effort_limits(&[1.0, 2.0, 3.0, f64::INFINITY, 5.0]).unwrap();
+    c.set_effort_limits(&[1.0, 2.0, 3.0, f64::INFINITY, 5.0])
+        .unwrap();
     assert_eq!(c.effort_limits(), [1.0, 2.0, 3.0, f64::INFINITY, 5.0]);
 }

@@ -210,7 +210,8 @@ impl Controller for RobustSuperTwisting {
         self.damping = g.lambda;
         if self.sigma_r < g.sigma_threshold {
             let x = self.sigma_r / g.sigma_threshold;
-            self.damping = (g.lambda * g.lambda + g.lambda_max * g.lambda_max * (1.0 - x * x)).sqrt();
+            self.damping =
+                (g.lambda * g.lambda + g.lambda_max * g.lambda_max * (1.0 - x * x)).sqrt();
             self.kin
                 .pinv
                 .factor_with(self.kin.data.pose_jacobian(), self.damping);

@@ -704,10 +704,7 @@ impl ScenarioConfig {
         check_nonneg("robust_super_twisting.big_sigma", rb.big_sigma)?;
         check_nonneg("robust_super_twisting.lambda", rb.lambda)?;
         check_nonneg("robust_super_twisting.lambda_max", rb.lambda_max)?;
-        check_nonneg(
-            "robust_super_twisting.sigma_threshold",
-            rb.sigma_threshold,
-        )?;
+        check_nonneg("robust_super_twisting.sigma_threshold", rb.sigma_threshold)?;
         check_positive("robust_super_twisting.max_rate", rb.max_rate)?;
         check_nonneg("robust_super_twisting.boundary_layer", rb.boundary_layer)?;
         let r = &self.reference;

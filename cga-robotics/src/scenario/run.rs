@@ -6,15 +6,14 @@ use super::config::{
 use crate::chain::{Chain, JointKind};
 use crate::control::{
     paper_offset, pose_ik, ComputedTorquePd, Controller, RobustSuperTwisting,
-    SuperTwistingController,
-    PAPER_IK_SEED_DEG, POSITION_SCALE,
+    SuperTwistingController, PAPER_IK_SEED_DEG, POSITION_SCALE,
 };
 use crate::ik::IkError;
 use crate::model::{Model, ModelError, STANDARD_GRAVITY};
 use crate::record::{RunRecord, Summary};
 use crate::simulation::{
-    effort_limits, scaled_model, simulate, too_much_work_message, Integrator, Noise, SimulationError,
-    SimulationOptions, WorkLimits,
+    effort_limits, scaled_model, simulate, too_much_work_message, Integrator, Noise,
+    SimulationError, SimulationOptions, WorkLimits,
 };
 use nalgebra::Vector3;
 
