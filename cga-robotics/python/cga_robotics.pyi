@@ -161,7 +161,9 @@ def simulate(scenario: Union[StrPath, Mapping[str, Any]]) -> dict[str, Any]:
     ``scenario``: the path of a TOML scenario file (as for ``cga-arm simulate --config``; a
     relative URDF path in it is relative to the file), or a dict with the same keys (a
     relative URDF path is relative to the working directory; arrays, tuples and
-    ``os.PathLike`` values are accepted).
+    ``os.PathLike`` values are accepted). ``controller`` picks ``"super-twisting"`` (the
+    paper's, the default), ``"computed-torque"`` or ``"robust-super-twisting"``; every one
+    honours the robot's effort limits and ``saturation.torque_limit``.
 
     Returns a dict: one float64 array per column of ``run.csv`` (``t`` (s), ``q1``…, ``qd1``…,
     ``tau1``…, ``x``, ``y``, ``z`` (cm), ``dx``, ``dy``, ``dz``, ``x_ref`` … ``dz_ref``,

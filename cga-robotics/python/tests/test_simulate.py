@@ -111,3 +111,22 @@ def test_bad_scenarios(tmp_path):
         cr.simulate(42)
     with pytest.raises(TypeError, match="keys"):
         cr.simulate({1: 2})
+
+
+def test_the_robust_controller_and_effort_limits_from_python():
+    run = cr.simulate({
+        "controller": "robust-super-twisting",
+        "duration": 0.5,
+        "saturation": {"torque_limit": [0.3]},
+    })
+    tau = np.stack([run[f"tau{j}"] for j in range(1, 6)])
+    assert np.abs(tau).max() <= 0.3
+    s = run["summary"]
+    assert s["effort_limits"] == [0.3] * 5
+    # joint 1 starts at its limit (the paper scenario asks for about 1.3 N.m at t = 0)
+    assert s["saturated_time"][0] > 0.0
+    first = s["saturation"][0]
+    assert first["joint"] == 1 and first["start"] == 0.0 and first["duration"] > 0.0
+    # an unknown name lists the accepted ones
+    with pytest.raises(cr.ScenarioError, match="robust-super-twisting"):
+        cr.simulate({"controller": "robust"})
