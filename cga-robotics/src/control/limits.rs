@@ -53,7 +53,11 @@ impl Saturation {
                 got: limits.len(),
             });
         }
-        if let Some((j, &value)) = limits.iter().enumerate().find(|(_, v)| v.is_nan() || **v <= 0.0) {
+        if let Some((j, &value)) = limits
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.is_nan() || **v <= 0.0)
+        {
             return Err(EffortLimitError::Invalid {
                 joint: j + 1,
                 value,
