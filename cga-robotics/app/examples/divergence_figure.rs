@@ -17,10 +17,16 @@ use cga_robotics::scenario::{ControllerKind, Scenario};
 use plotters::prelude::*;
 
 const RUNS: [usize; 2] = [143, 498];
+
+/// One sample of a trace: (t, σ5, ‖x3,ref‖∞, max |τ|).
+type Point = (f64, f64, f64, f64);
+
+/// A panel: its label, the y range and the value it shows.
+type Panel = (&'static str, f64, f64, fn(&Point) -> f64);
 const SPAN: f64 = 1.2;
 
 /// Per sample up to `SPAN`: (t, σ5, ‖x3,ref‖∞, max |τ|).
-fn series(s: &Scenario, rec: &RunRecord) -> Vec<(f64, f64, f64, f64)> {
+fn series(s: &Scenario, rec: &RunRecord) -> Vec<Point> {
     let model = s.model();
     let mut data = model.data();
     let inf = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -81,7 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let rec = s.run_with(kind);
             traces.push((series(&s, &rec), color, rec.stopped.is_some()));
         }
-        let panels: [(&str, f64, f64, fn(&(f64, f64, f64, f64)) -> f64); 3] = [
+        let panels: [Panel; 3] = [
             ("σ5 of the pose Jacobian", 1e-5, 10.0, |p| p.1),
             ("‖x3,ref‖∞ (rad/s)", 1e-1, 1e5, |p| p.2),
             ("max |τ| (N·m)", 1e-2, 1e3, |p| p.3),

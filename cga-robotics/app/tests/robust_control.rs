@@ -96,14 +96,12 @@ fn no_controller_passes_an_effort_limit_and_the_record_says_when() {
         assert!(at_limit[0] > 0, "{kind}: joint 1 never at its limit");
         // the spans add up to the samples at the limit, one control period each
         let sum = s.summarize(&rec);
-        for j in 0..5 {
-            let expected = at_limit[j] as f64 * 1e-3;
+        for (j, (&time, &count)) in sum.saturated_time.iter().zip(&at_limit).enumerate() {
+            let expected = count as f64 * 1e-3;
             assert!(
-                (sum.saturated_time[j] - expected).abs() < 1e-9,
-                "{kind}: joint {}: {} s, {} samples",
-                j + 1,
-                sum.saturated_time[j],
-                at_limit[j]
+                (time - expected).abs() < 1e-9,
+                "{kind}: joint {}: {time} s, {count} samples",
+                j + 1
             );
         }
         let first = rec.saturation.first().expect("a span");
