@@ -6,10 +6,11 @@
 //! cga-arm eval --urdf FILE --tree [--tool LINK] ...  (the whole tree; the same options)
 //! cga-arm eval --paper-arm [--gravity GX,GY,GZ] --states STATES.json
 //! cga-arm simulate [--out DIR] [--duration SECONDS] [--config FILE.toml]
-//!                  [--controller super-twisting|computed-torque] [--no-figures]
+//!                  [--controller super-twisting|computed-torque|robust-super-twisting]
+//!                  [--no-figures]
 //!                  [--lock NAME=VALUE]... [--lock-others]
 //! cga-arm sweep [--runs N] [--out DIR] [--duration SECONDS] [--seed SEED] [--config FILE.toml]
-//!               [--lock NAME=VALUE]... [--lock-others] [--shard K/N]
+//!               [--controller NAME]... [--lock NAME=VALUE]... [--lock-others] [--shard K/N]
 //! cga-arm sweep merge DIR... [--out DIR]
 //! cga-arm links --urdf FILE
 //! ```
@@ -25,10 +26,10 @@
 //! effective configuration: `--config DIR/config.toml` repeats the run), `summary.txt`,
 //! `summary.json`, `view.html` (the run in 3-D, opened in any browser: [`cga_arm::view`])
 //! and the figures into `--out` (default `out/`), and prints the summary.
-//! `sweep` runs both controllers over randomised plants, disturbances and starts
-//! ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and `sweep.svg`; with
-//! `--shard K/N` only the K-th of N slices of the same draws (and `shard.json`), and
-//! `sweep merge` joins the shards' folders into the whole sweep's files
+//! `sweep` runs the controllers (all, or those `--controller` names) over randomised plants,
+//! disturbances and starts ([`cga_arm::sweep`]) and writes `sweep.csv`, `sweep.png` and
+//! `sweep.svg`; with `--shard K/N` only the K-th of N slices of the same draws (and
+//! `shard.json`), and `sweep merge` joins the shards' folders into the whole sweep's files
 //! ([`cga_arm::shard`]).
 //!
 //! `eval` reads a JSON list of states `{q, qd, qdd, tau_in}` (or an object with a `states`
@@ -87,6 +88,9 @@ enum ControllerArg {
     SuperTwisting,
     /// The computed-torque task-space PD baseline.
     ComputedTorque,
+    /// The robust super-twisting variant (conditioning-scheduled damping, bounded virtual
+    /// control, boundary layer).
+    RobustSuperTwisting,
 }
 
 impl From<ControllerArg> for ControllerKind {
@@ -94,6 +98,7 @@ impl From<ControllerArg> for ControllerKind {
         match c {
             ControllerArg::SuperTwisting => ControllerKind::SuperTwisting,
             ControllerArg::ComputedTorque => ControllerKind::ComputedTorque,
+            ControllerArg::RobustSuperTwisting => ControllerKind::RobustSuperTwisting,
         }
     }
 }
@@ -228,7 +233,7 @@ struct SweepArgs {
     /// sweep.csv and shard.json; `sweep merge` joins the N folders.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
-    /// Number of randomised draws (each runs both controllers).
+    /// Number of randomised draws (each runs every selected controller).
     #[arg(long, value_name = "N", default_value_t = 32)]
     runs: usize,
     /// Output folder (created if needed).
@@ -248,6 +253,9 @@ struct SweepArgs {
     /// Base scenario (TOML) the draws modify [default: the paper's].
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
+    /// A controller to run on every draw (repeat for several) [default: all of them].
+    #[arg(long, value_enum)]
+    controller: Vec<ControllerArg>,
     #[command(flatten)]
     locks: LockArgs,
 }
@@ -361,6 +369,9 @@ enum CliError {
     /// Neither a URDF nor the paper arm.
     #[error("give --urdf FILE --tool LINK, --urdf FILE --tree, or --paper-arm")]
     NoRobot,
+    /// A sharded sweep runs every controller (its shards merge into the whole sweep).
+    #[error("--shard runs every controller: leave out --controller (the shards of a sweep are merged into the whole sweep's table, which has all of them)")]
+    ShardControllers,
     /// `--lock`/`--lock-others` without a URDF robot.
     #[error("{0}")]
     Lock(&'static str),
@@ -720,19 +731,33 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
             message: "must be below 2^63".into(),
         });
     }
+    let mut controllers: Vec<ControllerKind> = Vec::new();
+    for &c in &args.controller {
+        let kind = ControllerKind::from(c);
+        if !controllers.contains(&kind) {
+            controllers.push(kind);
+        }
+    }
+    if controllers.is_empty() {
+        controllers = ControllerKind::ALL.to_vec();
+    }
+    if args.shard.is_some() && controllers != ControllerKind::ALL {
+        return Err(CliError::ShardControllers);
+    }
     let opts = SweepOptions {
         runs: args.runs,
         duration: args.duration,
         seed: args.seed,
         base,
         shard: args.shard,
+        controllers,
         ..SweepOptions::default()
     };
     let draws = match args.shard {
         Some(s) => (0..args.runs).filter(|&i| s.contains(i)).count(),
         None => args.runs,
     };
-    let total = (ControllerKind::ALL.len() * draws) as u64;
+    let total = (opts.controllers.len() * draws) as u64;
     let terminal = std::io::stderr().is_terminal();
     let lines = ProgressLines::new(total, progress_interval());
     if !terminal {
@@ -742,7 +767,7 @@ fn run_sweep_cmd(args: &SweepArgs) -> Result<(), CliError> {
                 " (shard {s} of {} draws)",
                 args.runs
             )),
-            ControllerKind::ALL.len(),
+            opts.controllers.len(),
             args.duration
         );
     }
