@@ -13,6 +13,7 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt::Write;
 
 mod exp_log;
+pub(crate) mod simd;
 mod types;
 pub(crate) mod versor;
 
@@ -36,6 +37,9 @@ pub struct Expander<'m> {
     code: String,
     memo: RefCell<HashMap<(u8, usize, usize), SparseMv>>,
     pub stats: Stats,
+    /// The `#[simd]` kernels for x86_64 and for aarch64 (see [`simd`]).
+    simd_x86: String,
+    simd_neon: String,
 }
 
 type Polys = BTreeMap<usize, Poly>;
@@ -87,6 +91,8 @@ impl<'m> Expander<'m> {
             code: String::new(),
             memo: RefCell::new(HashMap::new()),
             stats: Stats::default(),
+            simd_x86: String::new(),
+            simd_neon: String::new(),
         }
     }
 
@@ -220,6 +226,8 @@ impl<'m> Expander<'m> {
                 self.versor_items(v);
             }
         }
+        let simd = self.simd_modules();
+        self.code.push_str(&simd);
         let body = std::mem::take(&mut self.code);
         (body, self.stats)
     }
@@ -301,6 +309,11 @@ pub const BASIS: [&str; {n}] = [{names}];
         let mut vars = self.vars("a", a);
         vars.extend(self.vars("b", b));
         let body = self.construct_product(out, &polys, &vars, na);
+        let dispatch = match out {
+            Out::Type(oi) => self.simd_product(op, ai, bi, oi, &polys),
+            Out::Dense => None,
+        }
+        .unwrap_or_default();
         let (tr, method) = trait_and_method(op);
         let (an, bn, on) = (a.name.to_string(), b.name.to_string(), self.out_name(out));
         self.stats
@@ -308,7 +321,7 @@ pub const BASIS: [&str; {n}] = [{names}];
             .insert(format!("{an} {method} {bn}"), Self::multiplies(&polys));
         let _ = writeln!(
             self.code,
-            "impl<T: {k}::Scalar> {k}::{tr}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] #[allow(unused_variables)] fn {method}(self, b: {bn}<T>) -> {on} {{ let a = self; {body} }} }}"
+            "impl<T: {k}::Scalar> {k}::{tr}<{bn}<T>> for {an}<T> {{ type Output = {on}; #[inline] #[allow(unused_variables)] fn {method}(self, b: {bn}<T>) -> {on} {{ let a = self; {dispatch}{body} }} }}"
         );
         if let Some((otr, ometh)) = operator(op) {
             let _ = writeln!(

@@ -41,6 +41,10 @@ pub struct TypeModel {
     pub apply_to: Option<Vec<Ident>>,
     pub blades: Vec<BladeModel>,
     pub masks: BTreeSet<usize>,
+    /// `#[simd]`: the fields stored in lanes, in the order `lanes` (indices into
+    /// `blades`, memory order); the declared order otherwise.
+    pub simd: bool,
+    pub lanes: Vec<usize>,
 }
 
 /// A stored blade: the canonical blade `mask` times `sign` is the blade as declared.
@@ -602,6 +606,7 @@ pub const PRODUCT_NAMES: &str = "geometric, outer, left_contraction, right_contr
 fn build_type(basis: Option<&Basis>, decl: TypeDecl, errors: &mut Errors) -> Option<TypeModel> {
     let mut ok = true;
     let mut versor = false;
+    let mut simd = false;
     let mut closed_form = None;
     let mut apply_to = None;
     let mut attrs = Vec::new();
@@ -618,12 +623,20 @@ fn build_type(basis: Option<&Basis>, decl: TypeDecl, errors: &mut Errors) -> Opt
                     ok = false;
                 }
             }
+        } else if attr.path().is_ident("simd") {
+            match attr.meta.require_path_only() {
+                Ok(_) => simd = true,
+                Err(_) => {
+                    errors.push(syn::Error::new_spanned(attr, "`#[simd]` takes no options"));
+                    ok = false;
+                }
+            }
         } else if attr.path().is_ident("doc") {
             attrs.push(attr);
         } else {
             errors.push(syn::Error::new_spanned(
                 attr,
-                "a type takes doc comments and `#[versor]` only",
+                "a type takes doc comments, `#[versor]` and `#[simd]` only",
             ));
             ok = false;
         }
@@ -677,6 +690,13 @@ fn build_type(basis: Option<&Basis>, decl: TypeDecl, errors: &mut Errors) -> Opt
         return None;
     }
     let masks = blades.iter().map(|b| b.mask).collect();
+    let declared: Vec<usize> = blades.iter().map(|b| b.mask).collect();
+    let lanes = match basis {
+        Some(basis) if simd => crate::expand::simd::lane_order(&declared, &|x, y| {
+            basis.geometric(x, y).into_iter().map(|(k, _)| k).collect()
+        }),
+        _ => (0..declared.len()).collect(),
+    };
     Some(TypeModel {
         attrs,
         name: decl.name,
@@ -685,5 +705,7 @@ fn build_type(basis: Option<&Basis>, decl: TypeDecl, errors: &mut Errors) -> Opt
         apply_to,
         blades,
         masks,
+        simd,
+        lanes,
     })
 }

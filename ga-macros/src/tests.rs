@@ -113,3 +113,49 @@ fn conformal_algebra_counts_and_size() {
     );
     assert!(omm > mm, "the orthonormal motor has more components");
 }
+
+#[test]
+fn simd_only_where_asked() {
+    let decl = |simd: &str| {
+        format!(
+            "pub mod pga {{ basis = [e0 = 0, e1 = 1, e2 = 1, e3 = 1];
+               types {{ Scalar = [1]; Point = [e123, e032, e013, e021];
+                 {simd} #[versor] Motor = [1, e01, e02, e03, e12, e31, e23, e0123]; }} }}"
+        )
+    };
+    let (_, plain, _) = expand_str(&decl(""));
+    assert!(!plain.contains("__simd") && !plain.contains("align(16)"));
+    let (m, code, _) = expand_str(&decl("#[simd]"));
+    // The quaternion split: the rotation subgroup (1, e12, e31, e23), whose products
+    // never meet the degenerate e0, and its coset through e01.
+    let motor = &m.types[2];
+    let order: Vec<&str> = motor
+        .lanes
+        .iter()
+        .map(|&j| motor.blades[j].field.as_str())
+        .collect();
+    assert_eq!(
+        order,
+        ["scalar", "e12", "e31", "e23", "e01", "e02", "e03", "e0123"]
+    );
+    assert_eq!(code.matches("#[repr(C, align(16))]").count(), 1);
+    // Motor ∘ Motor and Motor >> Motor have kernels; Point is not `#[simd]`.
+    for k in [
+        "fn geometric_Motor_Motor_f32",
+        "fn geometric_Motor_Motor_f64",
+        "fn apply_Motor_Motor_f32",
+    ] {
+        assert!(code.contains(k), "{k}");
+    }
+    assert!(!code.contains("fn apply_Motor_Point"));
+    // Without FMA the SSE kernel is four multiplies per output group per left group:
+    // 12 multiply-adds for 48 terms, all lanes full.
+    let kernel = code
+        .lines()
+        .find(|l| l.contains("fn geometric_Motor_Motor_f32") && l.contains("load_ps"))
+        .expect("the SSE kernel");
+    assert_eq!(
+        kernel.matches("mul_ps(").count() + kernel.matches("madd_ps(").count(),
+        12
+    );
+}

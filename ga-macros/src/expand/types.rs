@@ -13,9 +13,11 @@ impl Expander<'_> {
             .iter()
             .map(|a| quote::quote!(#a).to_string() + "\n")
             .collect();
+        // Memory order: the declared order, or the lanes of a `#[simd]` type.
         let fields: String = t
-            .blades
+            .lanes
             .iter()
+            .map(|&j| &t.blades[j])
             .map(|b| {
                 let canon = self.m.basis.blade_name(b.mask);
                 let note = if b.sign < 0 {
@@ -131,7 +133,21 @@ impl Expander<'_> {
             .iter()
             .map(|f| format!(" && self.{f}.relative_eq(&other.{f}, epsilon, max_relative)"))
             .collect();
-        let bytemuck = if cfg!(feature = "bytemuck") {
+        let bytemuck = if cfg!(feature = "bytemuck") && t.simd {
+            // Aligned to 16 bytes: padded (so not `Pod`) unless the fields fill it.
+            let pod = |e: &str, per: usize| {
+                if len % per == 0 {
+                    format!("unsafe impl {k}::bytemuck::Pod for {name}<{e}> {{}}\n")
+                } else {
+                    String::new()
+                }
+            };
+            format!(
+                "unsafe impl<T: {k}::bytemuck::Zeroable> {k}::bytemuck::Zeroable for {name}<T> {{}}\n{}{}",
+                pod("f32", 4),
+                pod("f64", 2)
+            )
+        } else if cfg!(feature = "bytemuck") {
             format!(
                 "unsafe impl<T: {k}::bytemuck::Zeroable> {k}::bytemuck::Zeroable for {name}<T> {{}}\nunsafe impl<T: {k}::bytemuck::Pod> {k}::bytemuck::Pod for {name}<T> {{}}"
             )
@@ -207,11 +223,34 @@ impl Expander<'_> {
             )
         };
         let consts = consts("f64", "0.0f64", "1.0f64") + &consts("f32", "0.0f32", "1.0f32");
+        let (repr, simd_docs) = if t.simd {
+            let order: Vec<&str> = t
+                .lanes
+                .iter()
+                .map(|&j| {
+                    let b = &t.blades[j];
+                    if b.mask == 0 {
+                        "1"
+                    } else {
+                        b.field.as_str()
+                    }
+                })
+                .collect();
+            (
+                "#[repr(C, align(16))]",
+                format!(
+                    "///\n/// `#[simd]`: stored in SIMD lanes, groups of four in the order `{}` (the fields, `new` and `to_array` keep the declared order); its geometric products with `#[simd]` types and its `>>` on them are lane-wise for `f32` and `f64`.\n",
+                    order.join(", ")
+                ),
+            )
+        } else {
+            ("#[repr(C)]", String::new())
+        };
         let _ = write!(
             self.code,
             r#"
-{docs}{tie_docs}#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[repr(C)]
+{docs}{tie_docs}{simd_docs}#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+{repr}
 {serde}
 pub struct {name}<T = f64> {{
 {fields}}}

@@ -1,0 +1,803 @@
+//! `#[simd]` types: blades stored in lanes, and their geometric products and `>>` as
+//! lane-wise multiplies and adds.
+//!
+//! # Layout
+//!
+//! A `#[simd]` type keeps its named public fields, but the struct is
+//! `#[repr(C, align(16))]` and its fields are stored in the order [`lane_order`]
+//! chooses: groups of four consecutive fields (an `f32×4` register, an `f64×4` with
+//! AVX2, two `f64×2`), the last group padded. The order makes the blades of each group
+//! a coset `c ⊕ H` of a four-element subgroup `H` of the blade masks under `⊕`: the
+//! geometric product of two blades has the mask `x ⊕ y` (plus, in a non-orthogonal
+//! basis, the terms its metric adds), so the field `aᵢ` times a group of the other
+//! operand lands in one group of the result, permuted. For a motor this is the
+//! quaternion split `(1, e23, e31, e12)`, `(e01, e0123, e03, e02)`.
+//!
+//! # Kernels
+//!
+//! Each output group is `Σ broadcast(aᵢ) · gather(b)`, one term per field `aᵢ` of the
+//! left operand (more when a lane holds several terms with the same `aᵢ`), in the
+//! order the scalar code sums: `aᵢ` in declared order. A gather is a permutation of one
+//! group of `b` (one shuffle), of two groups where the instruction set has it, or a
+//! lane-by-lane build; the signs and coefficients of its lanes are an `xor` with a
+//! sign mask or a multiply by constants, shared by every term using the same gather.
+//! So without FMA each lane computes exactly what the scalar code computes, in the same
+//! order; with `target_feature = "fma"` the multiply-adds are fused.
+//!
+//! `a >> b` is the same scheme twice: `p = a b` into a temporary layout of the
+//! product's blades, then `b`'s blades of `p ã`.
+//!
+//! # Dispatch
+//!
+//! The types stay generic over the scalar `T`. A product between `#[simd]` types asks
+//! `core::any::Any` whether `T` is `f32` or `f64` (both sides are `'static`, so this is
+//! decided at compile time and costs nothing after inlining) and calls the kernel; any
+//! other `T` (`i64`, rationals) runs the scalar code, so exact scalars stay exact.
+//! Kernels exist for `x86_64` (SSE2, FMA and AVX2 when `target_feature` enables them)
+//! and `aarch64` (NEON); elsewhere the scalar code runs.
+
+use super::{negated, q, Expander, Polys};
+use crate::model::TypeModel;
+use ga_core::basis::Rational;
+use ga_core::{blade, Product};
+use num_traits::{One, Signed, Zero};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::fmt::Write;
+
+/// The order in which the fields of a `#[simd]` type with these (canonical) masks are
+/// stored: indices into `masks`. Among the layouts whose groups of four are cosets of a
+/// subgroup of the masks under `⊕` (and the declared order), the one whose own
+/// geometric product (`product`: the blades of two blades' product) needs the fewest
+/// lane-wise multiplies; ties to the first found from the scalar (or the first blade).
+pub fn lane_order(masks: &[usize], product: &dyn Fn(usize, usize) -> Vec<usize>) -> Vec<usize> {
+    let n = masks.len();
+    let declared: Vec<usize> = (0..n).collect();
+    if n % 4 != 0 {
+        return declared;
+    }
+    let set: BTreeSet<usize> = masks.iter().copied().collect();
+    let s0 = if set.contains(&0) { 0 } else { masks[0] };
+    let diffs: Vec<usize> = masks.iter().map(|m| m ^ s0).filter(|&d| d != 0).collect();
+    let closed = |g: usize| masks.iter().all(|m| set.contains(&(m ^ g)));
+    let index = |m: usize| masks.iter().position(|&x| x == m);
+    let mut candidates = Vec::new();
+    for (i, &g1) in diffs.iter().enumerate() {
+        if !closed(g1) {
+            continue;
+        }
+        for &g2 in &diffs[i + 1..] {
+            if !closed(g2) {
+                continue;
+            }
+            let mut order = Vec::with_capacity(n);
+            let mut placed = vec![false; n];
+            for c in std::iter::once(s0).chain(masks.iter().copied()) {
+                let Some(ci) = index(c) else { continue };
+                if placed[ci] {
+                    continue;
+                }
+                for h in [0, g1, g2, g1 ^ g2] {
+                    if let Some(j) = index(c ^ h) {
+                        if !placed[j] {
+                            placed[j] = true;
+                            order.push(j);
+                        }
+                    }
+                }
+            }
+            if order.len() == n {
+                candidates.push(order);
+            }
+        }
+    }
+    candidates.push(declared);
+    // Multiplies of the self product in a layout: per left field and output group, the
+    // most terms any lane of the group has with that field.
+    let cost = |order: &[usize]| -> usize {
+        let mut slot = BTreeMap::new();
+        for (s, &f) in order.iter().enumerate() {
+            slot.insert(masks[f], s);
+        }
+        let mut counts: BTreeMap<(usize, usize, usize), usize> = BTreeMap::new();
+        for (x, &mx) in masks.iter().enumerate() {
+            for &my in masks {
+                for k in product(mx, my) {
+                    if let Some(&s) = slot.get(&k) {
+                        *counts.entry((x, s / 4, s % 4)).or_default() += 1;
+                    }
+                }
+            }
+        }
+        let mut columns: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+        for ((x, g, _), c) in counts {
+            let e = columns.entry((x, g)).or_default();
+            *e = (*e).max(c);
+        }
+        columns.values().sum()
+    };
+    let mut best = 0;
+    let mut best_cost = usize::MAX;
+    for (i, c) in candidates.iter().enumerate() {
+        let k = cost(c);
+        if k < best_cost {
+            best = i;
+            best_cost = k;
+        }
+    }
+    candidates.swap_remove(best)
+}
+
+/// The instruction sets kernels are written for.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Isa {
+    /// x86_64 SSE2, `f32×4`.
+    SseF32,
+    /// x86_64 SSE2, `f64×2`.
+    SseF64,
+    /// x86_64 AVX2, `f64×4`.
+    AvxF64,
+    /// aarch64 NEON, `f32×4`.
+    NeonF32,
+    /// aarch64 NEON, `f64×2`.
+    NeonF64,
+}
+
+impl Isa {
+    fn width(self) -> usize {
+        match self {
+            Isa::SseF64 | Isa::NeonF64 => 2,
+            _ => 4,
+        }
+    }
+
+    fn elem(self) -> &'static str {
+        match self {
+            Isa::SseF32 | Isa::NeonF32 => "f32",
+            _ => "f64",
+        }
+    }
+
+    fn reg(self) -> &'static str {
+        match self {
+            Isa::SseF32 => "__m128",
+            Isa::SseF64 => "__m128d",
+            Isa::AvxF64 => "__m256d",
+            Isa::NeonF32 => "float32x4_t",
+            Isa::NeonF64 => "float64x2_t",
+        }
+    }
+
+    /// The helper suffix (`madd_{s}`, `lane_{s}`, …) of this register type.
+    fn suffix(self) -> &'static str {
+        match self {
+            Isa::SseF32 => "ps",
+            Isa::SseF64 => "pd",
+            Isa::AvxF64 => "pd4",
+            Isa::NeonF32 => "f32",
+            Isa::NeonF64 => "f64",
+        }
+    }
+
+    fn x86(self) -> bool {
+        matches!(self, Isa::SseF32 | Isa::SseF64 | Isa::AvxF64)
+    }
+
+    /// A register from lane values (expressions of the element type), lane 0 first.
+    fn set(self, lanes: &[String]) -> String {
+        let s = self.suffix();
+        format!("set_{s}([{}])", lanes.join(", "))
+    }
+
+    fn mul(self, x: &str, y: &str) -> String {
+        format!("mul_{}({x}, {y})", self.suffix())
+    }
+
+    /// A permutation of one register: lane `l` of the result is lane `p[l]` of `x`.
+    fn perm1(self, x: &str, p: &[usize]) -> String {
+        if p.iter().enumerate().all(|(l, &s)| l == s) {
+            return x.to_string();
+        }
+        match self {
+            Isa::SseF32 => format!("_mm_shuffle_ps({x}, {x}, {})", imm4(p)),
+            Isa::SseF64 => format!("_mm_shuffle_pd({x}, {x}, {})", p[0] | (p[1] << 1)),
+            Isa::AvxF64 => format!("_mm256_permute4x64_pd({x}, {})", imm4(p)),
+            Isa::NeonF32 | Isa::NeonF64 => {
+                let lanes: Vec<String> = p.iter().map(|&s| self.lane(x, s)).collect();
+                self.set(&lanes)
+            }
+        }
+    }
+
+    /// Lane `l` of `x` broadcast to every lane.
+    fn splat(self, x: &str, l: usize) -> String {
+        match self {
+            Isa::NeonF32 => format!("vdupq_laneq_f32::<{l}>({x})"),
+            Isa::NeonF64 => format!("vdupq_laneq_f64::<{l}>({x})"),
+            _ => self.perm1(x, &vec![l; self.width()]),
+        }
+    }
+
+    /// Two registers mixed in one instruction, when the instruction set has one for
+    /// this pattern: lane `l` of the result is `src[l]`, `(register, lane)`.
+    fn perm2(self, regs: &[String], src: &[(usize, usize)]) -> Option<String> {
+        match self {
+            Isa::SseF32 => {
+                let (x, y) = (src[0].0, src[2].0);
+                if src[1].0 != x || src[3].0 != y {
+                    return None;
+                }
+                let p: Vec<usize> = src.iter().map(|s| s.1).collect();
+                Some(format!(
+                    "_mm_shuffle_ps({}, {}, {})",
+                    regs[x],
+                    regs[y],
+                    imm4(&p)
+                ))
+            }
+            Isa::SseF64 => Some(format!(
+                "_mm_shuffle_pd({}, {}, {})",
+                regs[src[0].0],
+                regs[src[1].0],
+                src[0].1 | (src[1].1 << 1)
+            )),
+            _ => None,
+        }
+    }
+
+    fn lane(self, x: &str, l: usize) -> String {
+        format!("lane_{}({x}, {l})", self.suffix())
+    }
+
+    /// `x` with the sign of the lanes where `neg` is set flipped.
+    fn flip(self, x: &str, neg: &[bool]) -> String {
+        let bits: Vec<String> = neg
+            .iter()
+            .map(|&n| if n { "true" } else { "false" }.to_string())
+            .collect();
+        format!("flip_{}({x}, [{}])", self.suffix(), bits.join(", "))
+    }
+}
+
+/// The `_mm_shuffle_ps` immediate selecting lanes `p` (lane 0 in the low bits).
+fn imm4(p: &[usize]) -> usize {
+    p[0] | (p[1] << 2) | (p[2] << 4) | (p[3] << 6)
+}
+
+/// An operand of a kernel: the names of its registers, group by group.
+struct Operand {
+    regs: Vec<String>,
+}
+
+/// The lanes of a bilinear map: for each output slot, the terms `c · x[i] · y[j]` with
+/// `i` an index into the left operand's variables and `j` a slot of the right operand,
+/// in the scalar code's summation order.
+type LaneTerms = Vec<Vec<(usize, usize, Rational)>>;
+
+/// The slots of `order` (field indices in memory order) padded to whole groups.
+fn slots(order: &[usize], w: usize) -> Vec<Option<usize>> {
+    let mut s: Vec<Option<usize>> = order.iter().map(|&i| Some(i)).collect();
+    while s.len() % w != 0 {
+        s.push(None);
+    }
+    s
+}
+
+/// Emits `out{g}` registers for a bilinear map: `x_slot[i]` is the slot of the left
+/// operand's variable `i`.
+fn emit_bilinear(
+    isa: Isa,
+    code: &mut String,
+    prefix: &str,
+    terms: &LaneTerms,
+    x: &Operand,
+    x_slot: &[usize],
+    y: &Operand,
+) -> Vec<String> {
+    let w = isa.width();
+    let groups = terms.len() / w;
+    let mut splats: HashMap<usize, String> = HashMap::new();
+    let mut gathers: HashMap<Vec<Option<(usize, Rational)>>, String> = HashMap::new();
+    let mut outs = Vec::new();
+    for g in 0..groups {
+        // Left variable -> per lane, its terms (slot of y, coefficient) in order.
+        let mut by_x: BTreeMap<usize, Vec<Vec<(usize, Rational)>>> = BTreeMap::new();
+        for l in 0..w {
+            for &(i, j, c) in &terms[g * w + l] {
+                by_x.entry(i).or_insert_with(|| vec![Vec::new(); w])[l].push((j, c));
+            }
+        }
+        let out = format!("{prefix}{g}");
+        let mut first = true;
+        for (i, per_lane) in &by_x {
+            let depth = per_lane.iter().map(Vec::len).max().unwrap_or(0);
+            for k in 0..depth {
+                let key: Vec<Option<(usize, Rational)>> =
+                    per_lane.iter().map(|t| t.get(k).copied()).collect();
+                let gname = match gathers.get(&key) {
+                    Some(n) => n.clone(),
+                    None => {
+                        let n = format!("{prefix}g{}", gathers.len());
+                        let expr = gather(isa, &y.regs, &key);
+                        let _ = writeln!(code, "let {n} = {expr};");
+                        gathers.insert(key, n.clone());
+                        n
+                    }
+                };
+                let sname = match splats.get(i) {
+                    Some(n) => n.clone(),
+                    None => {
+                        let slot = x_slot[*i];
+                        let n = format!("{prefix}s{i}");
+                        let expr = isa.splat(&x.regs[slot / w], slot % w);
+                        let _ = writeln!(code, "let {n} = {expr};");
+                        splats.insert(*i, n.clone());
+                        n
+                    }
+                };
+                if first {
+                    let _ = writeln!(code, "let mut {out} = {};", isa.mul(&sname, &gname));
+                    first = false;
+                } else {
+                    let _ = writeln!(
+                        code,
+                        "{out} = madd_{}({sname}, {gname}, {out});",
+                        isa.suffix()
+                    );
+                }
+            }
+        }
+        if first {
+            let zeros = vec![format!("0.0{}", isa.elem()); w];
+            let _ = writeln!(code, "let {out} = {};", isa.set(&zeros));
+        }
+        outs.push(out);
+    }
+    outs
+}
+
+/// The register whose lane `l` is `c_l · y[slot_l]` (zero for an empty lane).
+fn gather(isa: Isa, regs: &[String], lanes: &[Option<(usize, Rational)>]) -> String {
+    let w = isa.width();
+    let present: Vec<(usize, usize)> = lanes
+        .iter()
+        .flatten()
+        .map(|&(s, _)| (s / w, s % w))
+        .collect();
+    let groups: BTreeSet<usize> = present.iter().map(|p| p.0).collect();
+    // The register and lane each output lane reads; empty lanes read their own lane
+    // of the first register used (and are zeroed by the coefficients).
+    let g0 = present.first().map_or(0, |p| p.0);
+    let src: Vec<(usize, usize)> = lanes
+        .iter()
+        .enumerate()
+        .map(|(l, t)| t.map_or((g0, l), |(s, _)| (s / w, s % w)))
+        .collect();
+    let coeffs: Vec<Rational> = lanes
+        .iter()
+        .map(|t| t.map_or_else(Rational::zero, |(_, c)| c))
+        .collect();
+    let raw = if groups.len() <= 1 {
+        let p: Vec<usize> = src.iter().map(|s| s.1).collect();
+        Some(isa.perm1(&regs[g0], &p))
+    } else {
+        // Fill empty lanes so that the two-register pattern can hold.
+        let mut filled = src.clone();
+        if isa == Isa::SseF32 {
+            let lo = lanes[..2].iter().flatten().next().map(|&(s, _)| s / w);
+            let hi = lanes[2..].iter().flatten().next().map(|&(s, _)| s / w);
+            for (l, f) in filled.iter_mut().enumerate() {
+                if lanes[l].is_none() {
+                    let g = if l < 2 { lo.or(hi) } else { hi.or(lo) };
+                    *f = (g.unwrap_or(g0), l);
+                }
+            }
+        }
+        if groups.len() == 2 {
+            isa.perm2(regs, &filled)
+        } else {
+            None
+        }
+    };
+    let all_present = lanes.iter().all(Option::is_some);
+    match raw {
+        Some(r) if coeffs.iter().all(|c| c.is_one()) && all_present => r,
+        Some(r) if coeffs.iter().all(|c| c.abs().is_one()) => {
+            let neg: Vec<bool> = coeffs.iter().map(|c| c.is_negative()).collect();
+            isa.flip(&r, &neg)
+        }
+        Some(r) => isa.mul(&r, &constants(isa, &coeffs)),
+        None => {
+            // Lane by lane: the coefficient folded into each lane.
+            let vals: Vec<String> = lanes
+                .iter()
+                .map(|t| match t {
+                    None => format!("0.0{}", isa.elem()),
+                    Some((s, c)) => {
+                        let v = isa.lane(&regs[s / w], s % w);
+                        if c.is_one() {
+                            v
+                        } else if (-*c).is_one() {
+                            format!("-{v}")
+                        } else {
+                            format!("{v} * {}", literal(isa, c))
+                        }
+                    }
+                })
+                .collect();
+            isa.set(&vals)
+        }
+    }
+}
+
+fn literal(isa: Isa, c: &Rational) -> String {
+    let e = isa.elem();
+    if c.is_integer() {
+        format!("({}{e})", c.numer())
+    } else {
+        format!("({}{e} / {}{e})", c.numer(), c.denom())
+    }
+}
+
+fn constants(isa: Isa, c: &[Rational]) -> String {
+    let vals: Vec<String> = c.iter().map(|c| literal(isa, c)).collect();
+    isa.set(&vals)
+}
+
+/// The helpers every kernel of one instruction set uses.
+fn helpers(isa: Isa) -> String {
+    let (s, e, r, w) = (isa.suffix(), isa.elem(), isa.reg(), isa.width());
+    let body = match isa {
+        Isa::SseF32 => format!(
+            "#[inline(always)] pub(super) fn set_{s}(l: [f32; 4]) -> {r} {{ unsafe {{ _mm_set_ps(l[3], l[2], l[1], l[0]) }} }}
+#[inline(always)] pub(super) fn mul_{s}(a: {r}, b: {r}) -> {r} {{ unsafe {{ _mm_mul_ps(a, b) }} }}
+#[cfg(target_feature = \"fma\")] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm_fmadd_ps(a, b, c) }} }}
+#[cfg(not(target_feature = \"fma\"))] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm_add_ps(c, _mm_mul_ps(a, b)) }} }}
+#[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; 4]) -> {r} {{ let m = |b: bool| if b {{ i32::MIN }} else {{ 0 }}; unsafe {{ _mm_xor_ps(a, _mm_castsi128_ps(_mm_set_epi32(m(n[3]), m(n[2]), m(n[1]), m(n[0])))) }} }}
+#[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> f32 {{ let v: [f32; 4] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f32) -> {r} {{ _mm_load_ps(p) }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f32, v: {r}) {{ _mm_store_ps(p, v) }}"
+        ),
+        Isa::SseF64 => format!(
+            "#[inline(always)] pub(super) fn set_{s}(l: [f64; 2]) -> {r} {{ unsafe {{ _mm_set_pd(l[1], l[0]) }} }}
+#[inline(always)] pub(super) fn mul_{s}(a: {r}, b: {r}) -> {r} {{ unsafe {{ _mm_mul_pd(a, b) }} }}
+#[cfg(target_feature = \"fma\")] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm_fmadd_pd(a, b, c) }} }}
+#[cfg(not(target_feature = \"fma\"))] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm_add_pd(c, _mm_mul_pd(a, b)) }} }}
+#[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; 2]) -> {r} {{ let m = |b: bool| if b {{ i64::MIN }} else {{ 0 }}; unsafe {{ _mm_xor_pd(a, _mm_castsi128_pd(_mm_set_epi64x(m(n[1]), m(n[0])))) }} }}
+#[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> f64 {{ let v: [f64; 2] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f64) -> {r} {{ _mm_load_pd(p) }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f64, v: {r}) {{ _mm_store_pd(p, v) }}"
+        ),
+        Isa::AvxF64 => format!(
+            "#[inline(always)] pub(super) fn set_{s}(l: [f64; 4]) -> {r} {{ unsafe {{ _mm256_set_pd(l[3], l[2], l[1], l[0]) }} }}
+#[inline(always)] pub(super) fn mul_{s}(a: {r}, b: {r}) -> {r} {{ unsafe {{ _mm256_mul_pd(a, b) }} }}
+#[cfg(target_feature = \"fma\")] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm256_fmadd_pd(a, b, c) }} }}
+#[cfg(not(target_feature = \"fma\"))] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm256_add_pd(c, _mm256_mul_pd(a, b)) }} }}
+#[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; 4]) -> {r} {{ let m = |b: bool| if b {{ i64::MIN }} else {{ 0 }}; unsafe {{ _mm256_xor_pd(a, _mm256_castsi256_pd(_mm256_set_epi64x(m(n[3]), m(n[2]), m(n[1]), m(n[0])))) }} }}
+#[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> f64 {{ let v: [f64; 4] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f64) -> {r} {{ _mm256_loadu_pd(p) }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f64, v: {r}) {{ _mm256_storeu_pd(p, v) }}"
+        ),
+        Isa::NeonF32 | Isa::NeonF64 => {
+            let u = if isa == Isa::NeonF32 { "u32" } else { "u64" };
+            let q = if isa == Isa::NeonF32 { "f32" } else { "f64" };
+            let uq = if isa == Isa::NeonF32 { "u32" } else { "u64" };
+            format!(
+                "#[inline(always)] pub(super) fn set_{s}(l: [{e}; {w}]) -> {r} {{ unsafe {{ vld1q_{q}(l.as_ptr()) }} }}
+#[inline(always)] pub(super) fn mul_{s}(a: {r}, b: {r}) -> {r} {{ unsafe {{ vmulq_{q}(a, b) }} }}
+#[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ vfmaq_{q}(c, a, b) }} }}
+#[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; {w}]) -> {r} {{ let m: [{u}; {w}] = n.map(|b| if b {{ 1 << ({u}::BITS - 1) }} else {{ 0 }}); unsafe {{ vreinterpretq_{q}_{uq}(veorq_{uq}(vreinterpretq_{uq}_{q}(a), vld1q_{uq}(m.as_ptr()))) }} }}
+#[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> {e} {{ let v: [{e}; {w}] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const {e}) -> {r} {{ vld1q_{q}(p) }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut {e}, v: {r}) {{ vst1q_{q}(p, v) }}"
+            )
+        }
+    };
+    format!("{body}\n")
+}
+
+/// One kernel's code: loads, the bilinear steps, the store.
+struct KernelBuilder {
+    isa: Isa,
+    code: String,
+}
+
+impl KernelBuilder {
+    /// Registers holding `name`'s fields in the slots of `order` (full groups loaded,
+    /// the last partial group built from its fields).
+    fn load(&mut self, name: &str, t: &TypeModel, order: &[usize]) -> Operand {
+        let (isa, w, e) = (self.isa, self.isa.width(), self.isa.elem());
+        let sl = slots(order, w);
+        let _ = writeln!(self.code, "let p{name} = {name} as *const _ as *const {e};");
+        let mut regs = Vec::new();
+        for (g, chunk) in sl.chunks(w).enumerate() {
+            let r = format!("{name}{g}");
+            let expr = if chunk.iter().all(Option::is_some) {
+                format!("unsafe {{ load_{}(p{name}.add({})) }}", isa.suffix(), g * w)
+            } else {
+                let lanes: Vec<String> = chunk
+                    .iter()
+                    .map(|s| match s {
+                        Some(i) => format!("{name}.{}", t.blades[*i].field),
+                        None => format!("0.0{e}"),
+                    })
+                    .collect();
+                isa.set(&lanes)
+            };
+            let _ = writeln!(self.code, "let {r} = {expr};");
+            regs.push(r);
+        }
+        Operand { regs }
+    }
+}
+
+impl Expander<'_> {
+    /// Whether the kernels of this instruction set can be used for these types (AVX
+    /// stores whole `f64×4` groups: every type a multiple of four fields).
+    fn isa_fits(&self, isa: Isa, types: &[usize]) -> bool {
+        isa != Isa::AvxF64 || types.iter().all(|&t| self.ty(t).blades.len() % 4 == 0)
+    }
+
+    /// The lane terms of `polys` (canonical masks; variables `0..na` of `a`, the rest
+    /// of `b`) for an output type `o` stored in `o_order`, `b` in `b_order`.
+    fn lane_terms(
+        &self,
+        polys: &Polys,
+        na: usize,
+        o: &TypeModel,
+        o_order: &[usize],
+        b_order: &[usize],
+        w: usize,
+    ) -> LaneTerms {
+        let b_slot = inverse(b_order);
+        slots(o_order, w)
+            .iter()
+            .map(|s| {
+                let Some(f) = s else { return Vec::new() };
+                let bm = &o.blades[*f];
+                let p = polys.get(&bm.mask).cloned().unwrap_or_default();
+                let p = if bm.sign < 0 { negated(&p) } else { p };
+                p.terms
+                    .iter()
+                    .map(|(m, c)| (m[0] as usize, b_slot[m[1] as usize - na], *c))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The kernels of `a ∘ b` for every instruction set, and the dispatch to put in
+    /// front of the scalar body; `None` unless `a`, `b` and the result are `#[simd]`.
+    pub(super) fn simd_product(
+        &mut self,
+        op: Product,
+        ai: usize,
+        bi: usize,
+        oi: usize,
+        polys: &Polys,
+    ) -> Option<String> {
+        let (a, b, o) = (self.ty(ai), self.ty(bi), self.ty(oi));
+        if op != Product::Geometric || !(a.simd && b.simd && o.simd) {
+            return None;
+        }
+        let name = format!("geometric_{}_{}", a.name, b.name);
+        let na = a.blades.len();
+        let mut kernels = Vec::new();
+        for isa in ISAS {
+            if !self.isa_fits(isa, &[ai, bi, oi]) {
+                continue;
+            }
+            let w = isa.width();
+            let terms = self.lane_terms(polys, na, o, &o.lanes, &b.lanes, w);
+            let mut k = KernelBuilder {
+                isa,
+                code: String::new(),
+            };
+            let x = k.load("a", a, &a.lanes);
+            let y = k.load("b", b, &b.lanes);
+            let x_slot = inverse(&a.lanes);
+            let outs = emit_bilinear(isa, &mut k.code, "o", &terms, &x, &x_slot, &y);
+            kernels.push((isa, store(isa, &o.name.to_string(), &outs, k.code)));
+        }
+        Some(self.finish_kernels(&name, a, b, o, kernels))
+    }
+
+    /// The kernels of `a >> b` (`b`'s blades of `(a b) ã`), and the dispatch; `None`
+    /// unless both types are `#[simd]`.
+    pub(super) fn simd_apply(&mut self, ai: usize, bi: usize) -> Option<String> {
+        let (a, b) = (self.ty(ai), self.ty(bi));
+        if !(a.simd && b.simd) {
+            return None;
+        }
+        let p = self.product_polys(a, b);
+        let pmasks: Vec<usize> = p.keys().copied().collect();
+        let np = pmasks.len();
+        // Second step: variables 0..np the product's blades, then `a`'s fields.
+        let mut out = Polys::new();
+        for (i, &pm) in pmasks.iter().enumerate() {
+            for (l, bl) in a.blades.iter().enumerate() {
+                let rs = blade::reverse_sign(blade::grade(bl.mask));
+                for (kk, c) in self.product(Product::Geometric, pm, bl.mask) {
+                    if b.masks.contains(&kk) {
+                        out.entry(kk).or_default().add(
+                            vec![i as u16, (np + l) as u16],
+                            c * q((bl.sign * rs) as i64),
+                        );
+                    }
+                }
+            }
+        }
+        // The product as a type of its own (canonical signs), stored in lanes.
+        let ptype = TypeModel {
+            attrs: Vec::new(),
+            name: syn::Ident::new("P", proc_macro2::Span::call_site()),
+            versor: false,
+            simd: true,
+            closed_form: None,
+            apply_to: None,
+            blades: pmasks
+                .iter()
+                .map(|&m| crate::model::BladeModel {
+                    mask: m,
+                    sign: 1,
+                    field: format!("p{m}"),
+                })
+                .collect(),
+            masks: pmasks.iter().copied().collect(),
+            lanes: lane_order(&pmasks, &|x, y| {
+                self.product(Product::Geometric, x, y)
+                    .into_iter()
+                    .map(|(k, _)| k)
+                    .collect()
+            }),
+        };
+        let name = format!("apply_{}_{}", a.name, b.name);
+        let na = a.blades.len();
+        let mut kernels = Vec::new();
+        for isa in ISAS {
+            if !self.isa_fits(isa, &[ai, bi]) {
+                continue;
+            }
+            let w = isa.width();
+            let t1 = self.lane_terms(&p, na, &ptype, &ptype.lanes, &b.lanes, w);
+            let t2 = self.lane_terms(&out, np, b, &b.lanes, &a.lanes, w);
+            let mut k = KernelBuilder {
+                isa,
+                code: String::new(),
+            };
+            let x = k.load("a", a, &a.lanes);
+            let y = k.load("b", b, &b.lanes);
+            let x_slot = inverse(&a.lanes);
+            let pregs = emit_bilinear(isa, &mut k.code, "p", &t1, &x, &x_slot, &y);
+            let pop = Operand { regs: pregs };
+            let p_slot = inverse(&ptype.lanes);
+            let outs = emit_bilinear(isa, &mut k.code, "o", &t2, &pop, &p_slot, &x);
+            kernels.push((isa, store(isa, &b.name.to_string(), &outs, k.code)));
+        }
+        Some(self.finish_kernels(&name, a, b, b, kernels))
+    }
+
+    /// Records the kernels (per instruction set) and returns the dispatch.
+    fn finish_kernels(
+        &mut self,
+        name: &str,
+        a: &TypeModel,
+        b: &TypeModel,
+        o: &TypeModel,
+        kernels: Vec<(Isa, String)>,
+    ) -> String {
+        let (an, bn, on) = (&a.name, &b.name, &o.name);
+        let avx = kernels.iter().any(|k| k.0 == Isa::AvxF64);
+        for (isa, body) in kernels {
+            let e = isa.elem();
+            let cfg = match isa {
+                Isa::AvxF64 => "#[cfg(target_feature = \"avx2\")] ",
+                Isa::SseF64 if avx => "#[cfg(not(target_feature = \"avx2\"))] ",
+                _ => "",
+            };
+            let code = if isa.x86() {
+                &mut self.simd_x86
+            } else {
+                &mut self.simd_neon
+            };
+            let _ = writeln!(
+                code,
+                "{cfg}#[inline] pub(super) fn {name}_{e}(a: &{an}<{e}>, b: &{bn}<{e}>) -> {on}<{e}> {{ unsafe {{ {body} }} }}"
+            );
+        }
+        let mut d = String::new();
+        for e in ["f32", "f64"] {
+            let _ = write!(
+                d,
+                "if let (Some(x), Some(y)) = (__simd_cast::<_, {an}<{e}>>(&a), __simd_cast::<_, {bn}<{e}>>(&b)) {{ if let Some(r) = __simd_cast::<{on}<{e}>, {on}<T>>(&__simd::{name}_{e}(&x, &y)) {{ return r; }} }} "
+            );
+        }
+        format!("#[cfg(any(target_arch = \"x86_64\", all(target_arch = \"aarch64\", target_feature = \"neon\")))] {{ {d}}}")
+    }
+
+    /// The `__simd` modules (one per architecture) and the cast helper, if any kernel
+    /// was emitted.
+    pub(super) fn simd_modules(&mut self) -> String {
+        if self.simd_x86.is_empty() {
+            return String::new();
+        }
+        let x86 = std::mem::take(&mut self.simd_x86);
+        let neon = std::mem::take(&mut self.simd_neon);
+        format!(
+            r#"
+/// `Some(x)` as a `Y` when `X` is `Y` (decided at compile time): the dispatch of the
+/// `#[simd]` kernels on the scalar type.
+#[inline(always)]
+fn __simd_cast<X: 'static, Y: 'static + Copy>(x: &X) -> Option<Y> {{ (x as &dyn ::core::any::Any).downcast_ref::<Y>().copied() }}
+#[cfg(target_arch = "x86_64")]
+#[doc(hidden)]
+#[allow(unsafe_code, unused_unsafe, unused_variables, unused_mut, non_snake_case, dead_code, clippy::all)]
+mod __simd {{
+    use super::*;
+    use ::core::arch::x86_64::*;
+    mod h_ps {{ use ::core::arch::x86_64::*; {hps} }}
+    mod h_pd {{ use ::core::arch::x86_64::*; {hpd} }}
+    #[cfg(target_feature = "avx2")]
+    mod h_pd4 {{ use ::core::arch::x86_64::*; {hpd4} }}
+    use h_ps::*;
+    use h_pd::*;
+    #[cfg(target_feature = "avx2")]
+    use h_pd4::*;
+    {x86}
+}}
+#[cfg(all(target_arch = "aarch64", target_feature = "neon"))]
+#[doc(hidden)]
+#[allow(unsafe_code, unused_unsafe, unused_variables, unused_mut, non_snake_case, dead_code, clippy::all)]
+mod __simd {{
+    use super::*;
+    use ::core::arch::aarch64::*;
+    mod h_f32 {{ use ::core::arch::aarch64::*; {hn32} }}
+    mod h_f64 {{ use ::core::arch::aarch64::*; {hn64} }}
+    use h_f32::*;
+    use h_f64::*;
+    {neon}
+}}
+"#,
+            hps = helpers(Isa::SseF32),
+            hpd = helpers(Isa::SseF64),
+            hpd4 = helpers(Isa::AvxF64),
+            hn32 = helpers(Isa::NeonF32),
+            hn64 = helpers(Isa::NeonF64),
+        )
+    }
+}
+
+const ISAS: [Isa; 5] = [
+    Isa::SseF32,
+    Isa::SseF64,
+    Isa::AvxF64,
+    Isa::NeonF32,
+    Isa::NeonF64,
+];
+
+/// `inv[field] = slot` for an order `slot -> field`.
+fn inverse(order: &[usize]) -> Vec<usize> {
+    let mut inv = vec![0; order.len()];
+    for (s, &f) in order.iter().enumerate() {
+        inv[f] = s;
+    }
+    inv
+}
+
+/// The kernel body: `code`, then the registers stored into a value of type `name`.
+fn store(isa: Isa, name: &str, outs: &[String], code: String) -> String {
+    let (w, e) = (isa.width(), isa.elem());
+    let mut s = code.replace('\n', " ");
+    let _ = write!(
+        s,
+        "let mut out = ::core::mem::MaybeUninit::<{name}<{e}>>::uninit(); let po = out.as_mut_ptr() as *mut {e}; "
+    );
+    for (g, r) in outs.iter().enumerate() {
+        let _ = write!(
+            s,
+            "unsafe {{ store_{}(po.add({}), {r}); }} ",
+            isa.suffix(),
+            g * w
+        );
+    }
+    s.push_str("unsafe { out.assume_init() }");
+    s
+}
