@@ -139,11 +139,11 @@ fn pga_kernels_equal_the_scalar_code() {
         Motor * Bivector,
         Bivector * Motor
     );
-    // `>>` on arbitrary values of the versor type: the kernel computes `(a b) ã`, the
-    // scalar code its closed form; equal up to rounding (terms up to 2³ · 64 · 8).
+    // `>>` on arbitrary values of the versor type: the scalar closed form on the lane
+    // layout (its fields in another order).
     macro_rules! applies {
         ($($a:ident >> $b:ident),+) => {$(
-            twin_check!(rng, pga_s, pga, $a, $b, (false, 4096.0), |x, y| x >> y);
+            twin_check!(rng, pga_s, pga, $a, $b, (true, 64.0), |x, y| x >> y);
         )+};
     }
     applies!(
@@ -173,7 +173,7 @@ fn cga_kernels_equal_the_scalar_code() {
     );
     macro_rules! applies {
         ($($a:ident >> $b:ident),+) => {$(
-            twin_check!(rng, cga_s, cga, $a, $b, (false, 4096.0), |x, y| x >> y);
+            twin_check!(rng, cga_s, cga, $a, $b, (true, 64.0), |x, y| x >> y);
         )+};
     }
     applies!(
@@ -205,8 +205,8 @@ fn simd_algebras_against_dense() {
     assert!(n > 1000, "{n} comparisons");
 }
 
-/// `m >> x` of real versors (products of integer vectors) equals the dense `m x m̃`
-/// exactly, in `f64` through the kernels.
+/// `m >> x` of real versors (products of integer vectors, composed through the
+/// kernels) equals the dense `m x m̃` exactly.
 #[test]
 fn apply_of_versors_is_the_sandwich() {
     let mut rng = Rng::new(0xa991);

@@ -30,6 +30,8 @@ use std::time::Duration;
 #[path = "products/regimes.rs"]
 mod regimes;
 
+use regimes::paired;
+
 ga::algebra! {
     /// Euclidean 3D, for rotor composition.
     pub mod g3 {
@@ -1320,49 +1322,6 @@ criterion_group! {
 // ---------------------------------------------------------------------------------------------
 // Paired A/B ratios
 // ---------------------------------------------------------------------------------------------
-
-/// Alternates short blocks of `a` and `b` (`iters` calls each, the order swapped every
-/// round) and returns the per-call medians and the median and quartiles of the per-round
-/// ratios `t_a / t_b`: a ratio that load drifting on a shared machine mostly cancels, unlike
-/// two criterion runs taken seconds apart.
-fn paired(iters: u32, rounds: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> [f64; 5] {
-    use std::time::Instant;
-    let time = |f: &mut dyn FnMut()| {
-        let t0 = Instant::now();
-        for _ in 0..iters {
-            f();
-        }
-        t0.elapsed().as_secs_f64() * 1e9 / iters as f64
-    };
-    for _ in 0..rounds / 10 {
-        time(&mut a);
-        time(&mut b);
-    }
-    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
-    for k in 0..rounds {
-        let (x, y) = if k % 2 == 0 {
-            let x = time(&mut a);
-            (x, time(&mut b))
-        } else {
-            let y = time(&mut b);
-            (time(&mut a), y)
-        };
-        ta.push(x);
-        tb.push(y);
-        r.push(x / y);
-    }
-    let q = |v: &mut Vec<f64>, f: f64| {
-        v.sort_by(f64::total_cmp);
-        v[((v.len() - 1) as f64 * f).round() as usize]
-    };
-    [
-        q(&mut ta, 0.5),
-        q(&mut tb, 0.5),
-        q(&mut r, 0.5),
-        q(&mut r, 0.25),
-        q(&mut r, 0.75),
-    ]
-}
 
 /// The paired ratios behind the goals, written to `target/criterion/paired.json` for the
 /// report. With `only` non-empty, just the groups whose name contains one of its strings,

@@ -139,15 +139,15 @@ fn simd_only_where_asked() {
         ["scalar", "e12", "e31", "e23", "e01", "e02", "e03", "e0123"]
     );
     assert_eq!(code.matches("#[repr(C, align(16))]").count(), 1);
-    // Motor ∘ Motor and Motor >> Motor have kernels; Point is not `#[simd]`.
+    // Motor ∘ Motor has kernels; not Motor ∘ Point (Point is not `#[simd]`), nor `>>`
+    // (the scalar closed form is faster).
     for k in [
         "fn geometric_Motor_Motor_f32",
         "fn geometric_Motor_Motor_f64",
-        "fn apply_Motor_Motor_f32",
     ] {
         assert!(code.contains(k), "{k}");
     }
-    assert!(!code.contains("fn apply_Motor_Point"));
+    assert!(!code.contains("fn geometric_Motor_Point") && !code.contains("fn apply_"));
     // Without FMA the SSE kernel is four multiplies per output group per left group:
     // 12 multiply-adds for 48 terms, all lanes full.
     let kernel = code

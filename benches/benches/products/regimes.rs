@@ -4,7 +4,7 @@
 //! the latency of composing a kinematic chain). A single call through `black_box`
 //! measures how the values are spilled and reloaded around it as much as the product
 //! itself, and that code differs with the value's type; the two regimes here do not
-//! have that overhead.
+//! have that overhead. Also the paired timing of two variants ([`paired`]).
 
 use criterion::black_box;
 
@@ -63,4 +63,47 @@ pub fn check<X: Copy>(
         x = f(x, b[k]);
         close(value(&x), expect(k, true), "chain after product", k);
     }
+}
+
+/// Alternates short blocks of `a` and `b` (`iters` calls each, the order swapped every
+/// round) and returns the per-call medians and the median and quartiles of the per-round
+/// ratios `t_a / t_b`: a ratio that load drifting on a shared machine mostly cancels, unlike
+/// two criterion runs taken seconds apart.
+pub fn paired(iters: u32, rounds: usize, mut a: impl FnMut(), mut b: impl FnMut()) -> [f64; 5] {
+    use std::time::Instant;
+    let time = |f: &mut dyn FnMut()| {
+        let t0 = Instant::now();
+        for _ in 0..iters {
+            f();
+        }
+        t0.elapsed().as_secs_f64() * 1e9 / iters as f64
+    };
+    for _ in 0..rounds / 10 {
+        time(&mut a);
+        time(&mut b);
+    }
+    let (mut ta, mut tb, mut r) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..rounds {
+        let (x, y) = if k % 2 == 0 {
+            let x = time(&mut a);
+            (x, time(&mut b))
+        } else {
+            let y = time(&mut b);
+            (time(&mut a), y)
+        };
+        ta.push(x);
+        tb.push(y);
+        r.push(x / y);
+    }
+    let q = |v: &mut Vec<f64>, f: f64| {
+        v.sort_by(f64::total_cmp);
+        v[((v.len() - 1) as f64 * f).round() as usize]
+    };
+    [
+        q(&mut ta, 0.5),
+        q(&mut tb, 0.5),
+        q(&mut r, 0.5),
+        q(&mut r, 0.25),
+        q(&mut r, 0.75),
+    ]
 }

@@ -1,5 +1,5 @@
-//! `#[simd]` types: blades stored in lanes, and their geometric products and `>>` as
-//! lane-wise multiplies and adds.
+//! `#[simd]` types: blades stored in lanes, and their geometric products as lane-wise
+//! multiplies and adds.
 //!
 //! # Layout
 //!
@@ -24,8 +24,10 @@
 //! So without FMA each lane computes exactly what the scalar code computes, in the same
 //! order; with `target_feature = "fma"` the multiply-adds are fused.
 //!
-//! `a >> b` is the same scheme twice: `p = a b` into a temporary layout of the
-//! product's blades, then `b`'s blades of `p ã`.
+//! `a >> b` keeps the scalar closed form: the same scheme run twice, `p = a b` into
+//! lanes and then `b`'s blades of `p ã`, measured 0.39–0.82 times its speed for the PGA
+//! motor on a point (`benches/results/macro_simd.md`), the closed form's shared
+//! quadratic terms being what a lane layout of two products cannot share.
 //!
 //! # Dispatch
 //!
@@ -36,10 +38,10 @@
 //! Kernels exist for `x86_64` (SSE2, FMA and AVX2 when `target_feature` enables them)
 //! and `aarch64` (NEON); elsewhere the scalar code runs.
 
-use super::{negated, q, Expander, Polys};
+use super::{negated, Expander, Polys};
 use crate::model::TypeModel;
 use ga_core::basis::Rational;
-use ga_core::{blade, Product};
+use ga_core::Product;
 use num_traits::{One, Signed, Zero};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt::Write;
@@ -598,81 +600,6 @@ impl Expander<'_> {
             kernels.push((isa, store(isa, &o.name.to_string(), &outs, k.code)));
         }
         Some(self.finish_kernels(&name, a, b, o, kernels))
-    }
-
-    /// The kernels of `a >> b` (`b`'s blades of `(a b) ã`), and the dispatch; `None`
-    /// unless both types are `#[simd]`.
-    pub(super) fn simd_apply(&mut self, ai: usize, bi: usize) -> Option<String> {
-        let (a, b) = (self.ty(ai), self.ty(bi));
-        if !(a.simd && b.simd) {
-            return None;
-        }
-        let p = self.product_polys(a, b);
-        let pmasks: Vec<usize> = p.keys().copied().collect();
-        let np = pmasks.len();
-        // Second step: variables 0..np the product's blades, then `a`'s fields.
-        let mut out = Polys::new();
-        for (i, &pm) in pmasks.iter().enumerate() {
-            for (l, bl) in a.blades.iter().enumerate() {
-                let rs = blade::reverse_sign(blade::grade(bl.mask));
-                for (kk, c) in self.product(Product::Geometric, pm, bl.mask) {
-                    if b.masks.contains(&kk) {
-                        out.entry(kk).or_default().add(
-                            vec![i as u16, (np + l) as u16],
-                            c * q((bl.sign * rs) as i64),
-                        );
-                    }
-                }
-            }
-        }
-        // The product as a type of its own (canonical signs), stored in lanes.
-        let ptype = TypeModel {
-            attrs: Vec::new(),
-            name: syn::Ident::new("P", proc_macro2::Span::call_site()),
-            versor: false,
-            simd: true,
-            closed_form: None,
-            apply_to: None,
-            blades: pmasks
-                .iter()
-                .map(|&m| crate::model::BladeModel {
-                    mask: m,
-                    sign: 1,
-                    field: format!("p{m}"),
-                })
-                .collect(),
-            masks: pmasks.iter().copied().collect(),
-            lanes: lane_order(&pmasks, &|x, y| {
-                self.product(Product::Geometric, x, y)
-                    .into_iter()
-                    .map(|(k, _)| k)
-                    .collect()
-            }),
-        };
-        let name = format!("apply_{}_{}", a.name, b.name);
-        let na = a.blades.len();
-        let mut kernels = Vec::new();
-        for isa in ISAS {
-            if !self.isa_fits(isa, &[ai, bi]) {
-                continue;
-            }
-            let w = isa.width();
-            let t1 = self.lane_terms(&p, na, &ptype, &ptype.lanes, &b.lanes, w);
-            let t2 = self.lane_terms(&out, np, b, &b.lanes, &a.lanes, w);
-            let mut k = KernelBuilder {
-                isa,
-                code: String::new(),
-            };
-            let x = k.load("a", a, &a.lanes);
-            let y = k.load("b", b, &b.lanes);
-            let x_slot = inverse(&a.lanes);
-            let pregs = emit_bilinear(isa, &mut k.code, "p", &t1, &x, &x_slot, &y);
-            let pop = Operand { regs: pregs };
-            let p_slot = inverse(&ptype.lanes);
-            let outs = emit_bilinear(isa, &mut k.code, "o", &t2, &pop, &p_slot, &x);
-            kernels.push((isa, store(isa, &b.name.to_string(), &outs, k.code)));
-        }
-        Some(self.finish_kernels(&name, a, b, b, kernels))
     }
 
     /// Records the kernels (per instruction set) and returns the dispatch.

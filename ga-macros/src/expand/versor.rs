@@ -218,8 +218,6 @@ impl<T> {vn}<T> {{
             return;
         };
         let (mults, adds) = (cost.mults, cost.adds);
-        let dispatch = self.simd_apply(ai, bi).unwrap_or_default();
-        let (a, b) = (self.ty(ai), self.ty(bi));
         let (an, bn) = (a.name.to_string(), b.name.to_string());
         self.stats
             .multiplies
@@ -227,7 +225,7 @@ impl<T> {vn}<T> {{
         let _ = writeln!(
             self.code,
             "/// `a b ã` ({how}, {mults} multiplies, {adds} additions): `{bn}` is closed under the versors of `{an}`.\n\
-             impl<T: {k}::Scalar> {k}::Apply<{bn}<T>> for {an}<T> {{ #[inline] #[allow(unused_variables)] fn apply(self, b: {bn}<T>) -> {bn}<T> {{ let a = self; {dispatch}{body} }} }}"
+             impl<T: {k}::Scalar> {k}::Apply<{bn}<T>> for {an}<T> {{ #[inline] #[allow(unused_variables)] fn apply(self, b: {bn}<T>) -> {bn}<T> {{ let a = self; {body} }} }}"
         );
     }
 
@@ -324,7 +322,7 @@ impl<T> {vn}<T> {{
 
     /// The symbolic geometric product of two types, as `binary` computes it (variables
     /// `x` then `y`'s coefficients, declared signs), zero blades dropped.
-    pub(super) fn product_polys(&self, x: &TypeModel, y: &TypeModel) -> Polys {
+    fn product_polys(&self, x: &TypeModel, y: &TypeModel) -> Polys {
         let nx = x.blades.len();
         let mut p = Polys::new();
         for (i, bx) in x.blades.iter().enumerate() {
