@@ -6,7 +6,8 @@
 #
 #   n = 5…8   Scalar, Vector, Bivector, Trivector and `#[versor] Even` (the whole even
 #             subalgebra), and n = 8 with `Even` not a versor (the cost of `>>`);
-#   n = 9, 10 Scalar, Vector, Bivector and `#[versor] Rotor = [1, bivectors]`.
+#   n = 9, 10 Scalar, Vector, Bivector and `#[versor] Rotor = [1, bivectors]`;
+#   n = 5, 8  the first case with every type `#[simd]` (the cost of the SIMD kernels).
 #
 # Columns: wall time and peak resident memory of the build (the largest process,
 # rustc), and the tokens the macro emits (by `expansion_size_by_dimension`, an ignored
@@ -64,15 +65,17 @@ blades() {
     echo "${out[*]}"
 }
 
-# declaration N KIND: KIND is even (versor Even), plain (Even, no versor) or rotor.
+# declaration N KIND: KIND is even (versor Even), plain (Even, no versor), simd (even
+# with every type #[simd]) or rotor.
 declaration() {
-    local n=$1 kind=$2 types even="1" g
-    types="Scalar = [1]; Vector = [$(blades "$n" 1)]; Bivector = [$(blades "$n" 2)];"
+    local n=$1 kind=$2 types even="1" g s=""
+    if [[ $kind == simd ]]; then s="#[simd] "; fi
+    types="${s}Scalar = [1]; ${s}Vector = [$(blades "$n" 1)]; ${s}Bivector = [$(blades "$n" 2)];"
     case "$kind" in
-        even|plain)
-            types+=" Trivector = [$(blades "$n" 3)];"
+        even|plain|simd)
+            types+=" ${s}Trivector = [$(blades "$n" 3)];"
             for ((g = 2; g <= n; g += 2)); do even+=",$(blades "$n" $g)"; done
-            if [[ $kind == even ]]; then types+=" #[versor]"; fi
+            if [[ $kind != plain ]]; then types+=" ${s}#[versor]"; fi
             types+=" Even = [$even];"
             ;;
         rotor)
@@ -109,7 +112,7 @@ measure() {
 
 LOAD=$(cut -d' ' -f1 /proc/loadavg)
 ROWS=()
-for case in "5 even" "6 even" "7 even" "8 even" "8 plain" "9 rotor" "10 rotor"; do
+for case in "5 even" "5 simd" "6 even" "7 even" "8 even" "8 simd" "8 plain" "9 rotor" "10 rotor"; do
     set -- $case
     n=$1 kind=$2
     if [[ -n "$ONLY" && "$ONLY" != "$n" ]]; then continue; fi
@@ -119,6 +122,7 @@ for case in "5 even" "6 even" "7 even" "8 even" "8 plain" "9 rotor" "10 rotor"; 
     case "$kind" in
         even) what="Scalar, Vector, Bivector, Trivector, \`#[versor] Even\`"; key="n=$n Even" ;;
         plain) what="the same, \`Even\` without \`#[versor]\`"; key="" ;;
+        simd) what="the same, every type \`#[simd]\`"; key="n=$n Even simd" ;;
         rotor) what="Scalar, Vector, Bivector, \`#[versor] Rotor\` (1 + bivectors)"; key="n=$n Rotor" ;;
     esac
     tokens="–"

@@ -164,8 +164,8 @@ fn tokens(text: &str) -> usize {
 
 /// The declaration of `benches/macro_scaling.sh`: G(n,0,0) with Scalar, Vector,
 /// Bivector, Trivector and a versor type (`Even`: the whole even subalgebra, or
-/// `Rotor`: scalar and bivectors).
-pub fn scaling_declaration(n: usize, versor: &str, trivector: bool) -> String {
+/// `Rotor`: scalar and bivectors), every type `#[simd]` if `simd`.
+pub fn scaling_declaration(n: usize, versor: &str, trivector: bool, simd: bool) -> String {
     let names = |g: usize| -> Vec<String> {
         (0usize..1 << n)
             .filter(|m| m.count_ones() as usize == g)
@@ -198,28 +198,38 @@ pub fn scaling_declaration(n: usize, versor: &str, trivector: bool) -> String {
         _ => blades.extend(names(2)),
     }
     types += &format!(" #[versor] {versor} = [{}];", blades.join(", "));
+    if simd {
+        types = types
+            .split("; ")
+            .map(|t| format!("#[simd] {t}"))
+            .collect::<Vec<_>>()
+            .join("; ");
+    }
     format!("pub mod g {{ basis = ({n}, 0, 0); types {{ {types} }} }}")
 }
 
 #[test]
 #[ignore = "prints the expansion's size by dimension (benches/macro_scaling.sh)"]
 fn expansion_size_by_dimension() {
-    for (n, versor, tri) in [
-        (5, "Even", true),
-        (6, "Even", true),
-        (7, "Even", true),
-        (8, "Even", true),
-        (9, "Rotor", false),
-        (10, "Rotor", false),
+    for (n, versor, tri, simd) in [
+        (5, "Even", true, false),
+        (5, "Even", true, true),
+        (6, "Even", true, false),
+        (7, "Even", true, false),
+        (8, "Even", true, false),
+        (8, "Even", true, true),
+        (9, "Rotor", false, false),
+        (10, "Rotor", false, false),
     ] {
         let t = std::time::Instant::now();
-        let (_, code, stats) = expand_str(&scaling_declaration(n, versor, tri));
+        let (_, code, stats) = expand_str(&scaling_declaration(n, versor, tri, simd));
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let s = sizes(&code);
         let total: usize = s.values().map(|v| v.1).sum();
         let parts: Vec<String> = s.iter().map(|(k, v)| format!("{k} {}", v.1)).collect();
+        let simd = if simd { " simd" } else { "" };
         eprintln!(
-            "SIZE n={n} {versor}: {total} tokens, {} bytes, expansion {ms:.0} ms; {}; {versor} apply {versor}: {} multiplies",
+            "SIZE n={n} {versor}{simd}: {total} tokens, {} bytes, expansion {ms:.0} ms; {}; {versor} apply {versor}: {} multiplies",
             code.len(),
             parts.join(", "),
             stats.multiplies[&format!("{versor} apply {versor}")]
