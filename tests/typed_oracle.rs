@@ -8,7 +8,10 @@
 //! The algebras are declared with `basis = (p, q, r)`, the oracle's own basis and
 //! order (the regressive product and the complement depend on it), with one type per
 //! grade combination the files use: `G0` (scalar), `G1`, `G2`, …, `G02` (even), `G13`
-//! (odd), `G024`, `Full`.
+//! (odd), `G024`, `Full`. Some of them are `#[simd]` (lanes; see `docs/conventions.md`),
+//! so that the oracle checks the SIMD kernels too: in G(3,0,0) `G1` (padded), `G02`,
+//! `G13` and `Full`; in G(3,0,1) `G1`, `G3`, `G13` and `G024`; in G(4,1,0) `G1`, `G13`
+//! and `G024`.
 
 #[macro_use]
 mod typed_common;
@@ -27,12 +30,12 @@ ga::algebra! {
         basis = (3, 0, 0);
         types {
             G0 = [1];
-            #[versor] G1 = [e1, e2, e3];
+            #[simd] #[versor] G1 = [e1, e2, e3];
             G2 = [e12, e13, e23];
             G3 = [e123];
-            #[versor] G02 = [1, e12, e13, e23];
-            #[versor] G13 = [e1, e2, e3, e123];
-            Full = [1, e1, e2, e3, e12, e13, e23, e123];
+            #[simd] #[versor] G02 = [1, e12, e13, e23];
+            #[simd] #[versor] G13 = [e1, e2, e3, e123];
+            #[simd] Full = [1, e1, e2, e3, e12, e13, e23, e123];
         }
     }
 }
@@ -68,13 +71,13 @@ ga::algebra! {
         basis = (3, 0, 1);
         types {
             G0 = [1];
-            G1 = [e1, e2, e3, e4];
+            #[simd] G1 = [e1, e2, e3, e4];
             G2 = [e12, e13, e14, e23, e24, e34];
-            G3 = [e123, e124, e134, e234];
+            #[simd] G3 = [e123, e124, e134, e234];
             G4 = [e1234];
             G02 = [1, e12, e13, e14, e23, e24, e34];
-            G13 = [e1, e2, e3, e4, e123, e124, e134, e234];
-            #[versor] G024 = [1, e12, e13, e14, e23, e24, e34, e1234];
+            #[simd] G13 = [e1, e2, e3, e4, e123, e124, e134, e234];
+            #[simd] #[versor] G024 = [1, e12, e13, e14, e23, e24, e34, e1234];
             Full = [1, e1, e2, e3, e4, e12, e13, e14, e23, e24, e34, e123, e124, e134, e234, e1234];
         }
     }
@@ -102,14 +105,14 @@ ga::algebra! {
         basis = (4, 1, 0);
         types {
             G0 = [1];
-            #[versor] G1 = [e1, e2, e3, e4, e5];
+            #[simd] #[versor] G1 = [e1, e2, e3, e4, e5];
             G2 = [e12, e13, e14, e15, e23, e24, e25, e34, e35, e45];
             G3 = [e123, e124, e125, e134, e135, e145, e234, e235, e245, e345];
             G4 = [e1234, e1235, e1245, e1345, e2345];
             G5 = [e12345];
             #[versor] G02 = [1, e12, e13, e14, e15, e23, e24, e25, e34, e35, e45];
-            #[versor] G13 = [e1, e2, e3, e4, e5, e123, e124, e125, e134, e135, e145, e234, e235, e245, e345];
-            #[versor] G024 = [1, e12, e13, e14, e15, e23, e24, e25, e34, e35, e45, e1234, e1235, e1245, e1345, e2345];
+            #[simd] #[versor] G13 = [e1, e2, e3, e4, e5, e123, e124, e125, e134, e135, e145, e234, e235, e245, e345];
+            #[simd] #[versor] G024 = [1, e12, e13, e14, e15, e23, e24, e25, e34, e35, e45, e1234, e1235, e1245, e1345, e2345];
             Full = [1, e1, e2, e3, e4, e5, e12, e13, e14, e15, e23, e24, e25, e34, e35, e45,
                     e123, e124, e125, e134, e135, e145, e234, e235, e245, e345,
                     e1234, e1235, e1245, e1345, e2345, e12345];

@@ -1,4 +1,4 @@
-// A type takes doc comments and `#[versor]` only.
+// A type takes doc comments, `#[versor]` and `#[simd]` only.
 ga::algebra! {
     pub mod g3 {
         basis = (3, 0, 0);
