@@ -271,10 +271,11 @@ fn ratio_words(typed: f64, other: f64) -> String {
 
 /// The sections of `BENCHMARKS.md`, in order: a file of `benches/results/` and the command
 /// that writes it.
-const SECTIONS: [(&str, &str); 6] = [
+const SECTIONS: [(&str, &str); 7] = [
     ("peers.md", "`bash benches/peers/run.sh`"),
     ("robotics_speed.md", "`cargo bench -p ga-benches --bench robotics`"),
     ("macro_f32.md", "`cargo bench -p ga-benches --bench products -- paired`"),
+    ("macro_simd.md", "`cargo bench -p ga-benches --bench simd`"),
     ("macro_scaling.md", "`bash benches/macro_scaling.sh`"),
     ("python.md", "`python cga-robotics/python/bench.py`"),
     (

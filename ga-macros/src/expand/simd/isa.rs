@@ -164,8 +164,8 @@ pub(super) fn helpers(isa: Isa) -> String {
 #[cfg(not(target_feature = \"fma\"))] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm_add_ps(c, _mm_mul_ps(a, b)) }} }}
 #[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; 4]) -> {r} {{ let m = |b: bool| if b {{ i32::MIN }} else {{ 0 }}; unsafe {{ _mm_xor_ps(a, _mm_castsi128_ps(_mm_set_epi32(m(n[3]), m(n[2]), m(n[1]), m(n[0])))) }} }}
 #[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> f32 {{ let v: [f32; 4] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
-#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f32) -> {r} {{ _mm_load_ps(p) }}
-#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f32, v: {r}) {{ _mm_store_ps(p, v) }}"
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f32) -> {r} {{ unsafe {{ _mm_load_ps(p) }} }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f32, v: {r}) {{ unsafe {{ _mm_store_ps(p, v) }} }}"
         ),
         Isa::SseF64 => format!(
             "#[inline(always)] pub(super) fn set_{s}(l: [f64; 2]) -> {r} {{ unsafe {{ _mm_set_pd(l[1], l[0]) }} }}
@@ -174,8 +174,8 @@ pub(super) fn helpers(isa: Isa) -> String {
 #[cfg(not(target_feature = \"fma\"))] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm_add_pd(c, _mm_mul_pd(a, b)) }} }}
 #[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; 2]) -> {r} {{ let m = |b: bool| if b {{ i64::MIN }} else {{ 0 }}; unsafe {{ _mm_xor_pd(a, _mm_castsi128_pd(_mm_set_epi64x(m(n[1]), m(n[0])))) }} }}
 #[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> f64 {{ let v: [f64; 2] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
-#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f64) -> {r} {{ _mm_load_pd(p) }}
-#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f64, v: {r}) {{ _mm_store_pd(p, v) }}"
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f64) -> {r} {{ unsafe {{ _mm_load_pd(p) }} }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f64, v: {r}) {{ unsafe {{ _mm_store_pd(p, v) }} }}"
         ),
         Isa::AvxF64 => format!(
             "#[inline(always)] pub(super) fn set_{s}(l: [f64; 4]) -> {r} {{ unsafe {{ _mm256_set_pd(l[3], l[2], l[1], l[0]) }} }}
@@ -184,8 +184,8 @@ pub(super) fn helpers(isa: Isa) -> String {
 #[cfg(not(target_feature = \"fma\"))] #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ _mm256_add_pd(c, _mm256_mul_pd(a, b)) }} }}
 #[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; 4]) -> {r} {{ let m = |b: bool| if b {{ i64::MIN }} else {{ 0 }}; unsafe {{ _mm256_xor_pd(a, _mm256_castsi256_pd(_mm256_set_epi64x(m(n[3]), m(n[2]), m(n[1]), m(n[0])))) }} }}
 #[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> f64 {{ let v: [f64; 4] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
-#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f64) -> {r} {{ _mm256_loadu_pd(p) }}
-#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f64, v: {r}) {{ _mm256_storeu_pd(p, v) }}"
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const f64) -> {r} {{ unsafe {{ _mm256_loadu_pd(p) }} }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut f64, v: {r}) {{ unsafe {{ _mm256_storeu_pd(p, v) }} }}"
         ),
         Isa::NeonF32 | Isa::NeonF64 => {
             let u = if isa == Isa::NeonF32 { "u32" } else { "u64" };
@@ -197,8 +197,8 @@ pub(super) fn helpers(isa: Isa) -> String {
 #[inline(always)] pub(super) fn madd_{s}(a: {r}, b: {r}, c: {r}) -> {r} {{ unsafe {{ vfmaq_{q}(c, a, b) }} }}
 #[inline(always)] pub(super) fn flip_{s}(a: {r}, n: [bool; {w}]) -> {r} {{ let m: [{u}; {w}] = n.map(|b| if b {{ 1 << ({u}::BITS - 1) }} else {{ 0 }}); unsafe {{ vreinterpretq_{q}_{uq}(veorq_{uq}(vreinterpretq_{uq}_{q}(a), vld1q_{uq}(m.as_ptr()))) }} }}
 #[inline(always)] pub(super) fn lane_{s}(a: {r}, l: usize) -> {e} {{ let v: [{e}; {w}] = unsafe {{ ::core::mem::transmute(a) }}; v[l] }}
-#[inline(always)] pub(super) unsafe fn load_{s}(p: *const {e}) -> {r} {{ vld1q_{q}(p) }}
-#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut {e}, v: {r}) {{ vst1q_{q}(p, v) }}"
+#[inline(always)] pub(super) unsafe fn load_{s}(p: *const {e}) -> {r} {{ unsafe {{ vld1q_{q}(p) }} }}
+#[inline(always)] pub(super) unsafe fn store_{s}(p: *mut {e}, v: {r}) {{ unsafe {{ vst1q_{q}(p, v) }} }}"
             )
         }
     };
