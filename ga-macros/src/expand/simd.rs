@@ -55,8 +55,8 @@ use isa::{constants, helpers, literal, Isa, ISAS};
 /// subgroup of the masks under `⊕` (and the declared order), the one whose own
 /// geometric product (`product`: the blades of two blades' product) needs the fewest
 /// lane-wise multiplies; ties to the first found from the scalar (or the first blade).
-/// At most [`LAYOUT_CANDIDATES`] subgroups are compared (each costs `|masks|²`
-/// products to evaluate).
+/// At most [`LAYOUT_CANDIDATES`] distinct subgroups are compared (each costs `|masks|²`
+/// products to evaluate; a motor's blades have 7).
 pub fn lane_order(masks: &[usize], product: &dyn Fn(usize, usize) -> Vec<usize>) -> Vec<usize> {
     let n = masks.len();
     let declared: Vec<usize> = (0..n).collect();
@@ -69,12 +69,15 @@ pub fn lane_order(masks: &[usize], product: &dyn Fn(usize, usize) -> Vec<usize>)
     let closed = |g: usize| masks.iter().all(|m| set.contains(&(m ^ g)));
     let index = |m: usize| masks.iter().position(|&x| x == m);
     let mut candidates = Vec::new();
+    let mut seen = BTreeSet::new();
     for (i, &g1) in diffs.iter().enumerate() {
         if !closed(g1) {
             continue;
         }
         for &g2 in &diffs[i + 1..] {
-            if !closed(g2) {
+            let mut h = [g1, g2, g1 ^ g2];
+            h.sort_unstable();
+            if !closed(g2) || !seen.insert(h) {
                 continue;
             }
             let mut order = Vec::with_capacity(n);
@@ -142,7 +145,7 @@ pub fn lane_order(masks: &[usize], product: &dyn Fn(usize, usize) -> Vec<usize>)
 }
 
 /// How many coset layouts [`lane_order`] compares at most.
-pub const LAYOUT_CANDIDATES: usize = 8;
+pub const LAYOUT_CANDIDATES: usize = 16;
 
 /// An operand of a kernel: the names of its registers, group by group.
 struct Operand {
