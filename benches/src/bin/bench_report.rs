@@ -279,6 +279,7 @@ const SECTIONS: [(&str, &str); 7] = [
     ),
     ("robotics_speed.md", "`cargo bench -p ga-benches --bench robotics`"),
     ("macro_f32.md", "`cargo bench -p ga-benches --bench products -- paired`"),
+    ("macro_simd.md", "`cargo bench -p ga-benches --bench simd`"),
     ("macro_scaling.md", "`bash benches/macro_scaling.sh`"),
     ("python.md", "`python cga-robotics/python/bench.py`"),
     (
