@@ -128,7 +128,7 @@ fn main() {
                     s5 = s5.min(s[4]);
                     s4 = s4.min(s[3]);
                 }
-                let peak = rec.tau.iter().map(|t| inf_norm(t)).fold(0.0, f64::max);
+                let peak = rec.tau.iter().map(inf_norm).fold(0.0, f64::max);
                 println!(
                     "{k:.3},{m:.4},{},{},{peak:.4e},{s5:.4e},{s4:.4e}",
                     rec.stopped.is_some(),

@@ -271,7 +271,7 @@ fn ratio_words(typed: f64, other: f64) -> String {
 
 /// The sections of `BENCHMARKS.md`, in order: a file of `benches/results/` and the command
 /// that writes it.
-const SECTIONS: [(&str, &str); 7] = [
+const SECTIONS: [(&str, &str); 8] = [
     ("peers.md", "`bash benches/peers/run.sh`"),
     (
         "sweep_robust.md",
