@@ -842,15 +842,19 @@ impl Data {
 
 /// The value of body `j`'s parent in a pass from the root: `root` for a body on the base,
 /// `last` (the value just computed, kept in registers) when the parent is the body before,
-/// `all[parent]` otherwise.
+/// `all[parent]` otherwise. `SERIAL`: the model is a chain (`parent = j − 1`), known at
+/// compile time, so that the serial passes read no parent.
 #[inline(always)]
-pub(crate) fn from_parent<T: Copy>(
+pub(crate) fn from_parent<const SERIAL: bool, T: Copy>(
     parent: Option<usize>,
     j: usize,
     last: T,
     all: &[T],
     root: T,
 ) -> T {
+    if SERIAL {
+        return if j == 0 { root } else { last };
+    }
     match parent {
         None => root,
         Some(k) if k + 1 == j => last,

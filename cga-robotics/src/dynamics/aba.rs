@@ -45,6 +45,22 @@ pub(crate) fn aba_pass(
     tau: &[f64],
     external: bool,
 ) -> Result<(), DynamicsError> {
+    if model.is_serial() {
+        aba_pass_in::<true>(model, data, qd, tau, external)
+    } else {
+        aba_pass_in::<false>(model, data, qd, tau, external)
+    }
+}
+
+/// [`aba_pass`] on a chain (`SERIAL`) or a tree.
+#[inline(always)]
+fn aba_pass_in<const SERIAL: bool>(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    tau: &[f64],
+    external: bool,
+) -> Result<(), DynamicsError> {
     data.ensure_inertias(model);
     let n = model.nq();
     let (qd, tau) = (&qd[..n], &tau[..n]);
@@ -64,15 +80,17 @@ pub(crate) fn aba_pass(
     let mut v = Line::zero();
     for i in 0..n {
         let s = axes[i];
-        let parent = parents[i];
-        let vp = from_parent(parent, i, v, velocities, Line::zero());
+        let parent = if SERIAL { i.checked_sub(1) } else { parents[i] };
+        let vp = from_parent::<SERIAL, _>(parent, i, v, velocities, Line::zero());
         if parent.is_some() {
             cs[i] = twist6(&s.commutator(vp)) * qd[i];
         } else {
             cs[i] = Vector6::zeros();
         }
         v = vp + s * qd[i];
-        velocities[i] = v;
+        if !SERIAL {
+            velocities[i] = v; // a chain reads its parent's from registers
+        }
         let inertia = &inertias[i];
         let mut p = cross_force(&v, &inertia.apply(&v));
         if let Some(f) = external {
@@ -99,7 +117,8 @@ pub(crate) fn aba_pass(
         us[i] = u;
         dinvs[i] = dinv;
         bias_tau[i] = ui;
-        if let Some(p) = parents[i] {
+        let parent = if SERIAL { i.checked_sub(1) } else { parents[i] };
+        if let Some(p) = parent {
             let ia_a = ia - (u * dinv) * u.transpose();
             let pa = bias[i] + ia_a * cs[i] + u * (ui * dinv);
             art[p] += ia_a;
@@ -112,11 +131,13 @@ pub(crate) fn aba_pass(
     let accelerations = &mut data.aba_a[..n];
     let mut a = a0;
     for i in 0..n {
-        let a1 = from_parent(parents[i], i, a, accelerations, a0) + cs[i];
+        let a1 = from_parent::<SERIAL, _>(parents[i], i, a, accelerations, a0) + cs[i];
         let x = (bias_tau[i] - us[i].dot(&a1)) * dinvs[i];
         qdd[i] = x;
         a = a1 + twist6(&axes[i]) * x;
-        accelerations[i] = a;
+        if !SERIAL {
+            accelerations[i] = a;
+        }
     }
     Ok(())
 }

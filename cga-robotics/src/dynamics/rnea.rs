@@ -47,6 +47,23 @@ pub(crate) fn rnea_pass(
     with_gravity: bool,
     external: bool,
 ) {
+    if model.is_serial() {
+        rnea_pass_in::<true>(model, data, qd, qdd, with_gravity, external);
+    } else {
+        rnea_pass_in::<false>(model, data, qd, qdd, with_gravity, external);
+    }
+}
+
+/// [`rnea_pass`] on a chain (`SERIAL`) or a tree.
+#[inline(always)]
+fn rnea_pass_in<const SERIAL: bool>(
+    model: &Model,
+    data: &mut Data,
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+    with_gravity: bool,
+    external: bool,
+) {
     data.ensure_inertias(model);
     let n = model.nq();
     let parents = &model.parents()[..n];
@@ -60,9 +77,9 @@ pub(crate) fn rnea_pass(
     for i in 0..n {
         let s = data.axes[i];
         let parent = parents[i];
-        a = from_parent(parent, i, a, &data.accelerations, a0);
+        a = from_parent::<SERIAL, _>(parent, i, a, &data.accelerations, a0);
         if let Some(qd) = qd {
-            let vp = from_parent(parent, i, v, &data.velocities, Line::zero());
+            let vp = from_parent::<SERIAL, _>(parent, i, v, &data.velocities, Line::zero());
             let sd = if parent.is_none() {
                 Line::zero()
             } else {
@@ -90,15 +107,19 @@ pub(crate) fn rnea_pass(
     // backward: each body's wrench with its subtree's, τ_i = S'_i · F^c_i
     let mut fc = Wrench::default();
     for i in (0..n).rev() {
-        fc = match (i + 1 < n).then(|| parents[i + 1]).flatten() {
-            Some(k) if k == i => fc.add(data.wrenches[i]),
-            _ => data.wrenches[i],
+        // the next body's composite is carried in registers when it hangs from this one
+        let carried = i + 1 < n && (SERIAL || parents[i + 1] == Some(i));
+        fc = if carried {
+            fc.add(data.wrenches[i])
+        } else {
+            data.wrenches[i]
         };
         data.rhs[i] = fc.pair(&data.axes[i]);
-        data.wrenches[i] = fc;
-        if let Some(p) = parents[i] {
-            if p + 1 != i {
-                data.wrenches[p] = data.wrenches[p].add(fc);
+        if !SERIAL {
+            if let Some(p) = parents[i] {
+                if p + 1 != i {
+                    data.wrenches[p] = data.wrenches[p].add(fc);
+                }
             }
         }
     }

@@ -133,6 +133,17 @@ pub fn placements(model: &Model, data: &mut Data, q: &[f64]) {
 /// [`LANES`](sincos::LANES) joints at a time ([`sincos`]), then the motors composed.
 #[inline]
 pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
+    if model.is_serial() {
+        placements_pass_in::<true>(model, data, q);
+    } else {
+        placements_pass_in::<false>(model, data, q);
+    }
+}
+
+/// [`placements_pass`] on a chain (`SERIAL`: each placement from the one before, in
+/// registers) or a tree.
+#[inline(always)]
+fn placements_pass_in<const SERIAL: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let axes = model.axes();
     let kinds = model.joint_kinds();
     let n = axes.len();
@@ -156,10 +167,18 @@ pub(crate) fn placements_pass(model: &Model, data: &mut Data, q: &[f64]) {
                 JointKind::Prismatic => joint_motor(JointKind::Prismatic, axes[j], q[j]),
             };
             motors[j] = m;
-            p = match parents[j] {
-                None => m,
-                Some(k) if k + 1 == j => compose_joint(&p, &m),
-                Some(k) => compose_joint(&out[k], &m),
+            p = if SERIAL {
+                if j == 0 {
+                    m
+                } else {
+                    compose_joint(&p, &m)
+                }
+            } else {
+                match parents[j] {
+                    None => m,
+                    Some(k) if k + 1 == j => compose_joint(&p, &m),
+                    Some(k) => compose_joint(&out[k], &m),
+                }
             };
             out[j] = p;
             bodies::set_motor(lanes, j, &p);
@@ -364,7 +383,11 @@ pub fn forward_velocities(model: &Model, data: &mut Data, qd: &[f64]) {
     for j in 0..n {
         let s = axes[j];
         let parent = parents[j];
-        let vp = from_parent(parent, j, v, velocities, Line::zero());
+        let vp = if model.is_serial() {
+            from_parent::<true, _>(parent, j, v, velocities, Line::zero())
+        } else {
+            from_parent::<false, _>(parent, j, v, velocities, Line::zero())
+        };
         axes_dot[j] = if parent.is_none() {
             Line::zero()
         } else {
