@@ -84,10 +84,11 @@ fn four_shards_merged_are_the_single_run_byte_for_byte() {
             (info["of"].as_u64(), info["runs"].as_u64()),
             (Some(4), Some(6))
         );
-        // shard k holds the draws i with i mod 4 = k − 1, both controllers each
+        // shard k holds the draws i with i mod 4 = k − 1, every controller each
         let rows = cga_arm::sweep::read_sweep_csv(&d.join("sweep.csv")).unwrap();
         let runs: Vec<usize> = (0..6).filter(|i| i % 4 == k).collect();
-        assert_eq!(rows.len(), 2 * runs.len());
+        let controllers = cga_robotics::scenario::ControllerKind::ALL.len();
+        assert_eq!(rows.len(), controllers * runs.len());
         assert!(rows.iter().all(|r| runs.contains(&r.draw.run)));
     }
     let merged = dir.join("merged");
