@@ -121,8 +121,11 @@ pub(crate) const XACRO_HINT: &str =
     "this looks like xacro: expand it first (`xacro file.xacro > file.urdf`)";
 
 struct Reader<'a, 'input> {
-    doc: &'a Document<'input>,
+    /// The document's nodes are read with this lifetime.
+    nodes: std::marker::PhantomData<Node<'a, 'input>>,
     input: &'a str,
+    /// The byte offset where each line starts (line numbers by binary search: linear import).
+    line_starts: Vec<usize>,
 }
 
 /// Parses URDF text; `input` names it in errors (the file, or "(from a string)").
@@ -132,7 +135,14 @@ pub(crate) fn parse_robot(xml: &str, input: &str) -> Result<Robot, UrdfError> {
         ..ParsingOptions::default()
     };
     let doc = Document::parse_with_options(xml, options).map_err(|e| xml_error(xml, input, &e))?;
-    let r = Reader { doc: &doc, input };
+    let line_starts = std::iter::once(0)
+        .chain(xml.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let r = Reader {
+        nodes: std::marker::PhantomData,
+        input,
+        line_starts,
+    };
     let root = doc.root_element();
     r.check_xacro(root)?;
     if root.tag_name().name() != "robot" || root.tag_name().namespace().is_some() {
@@ -191,8 +201,12 @@ fn xml_error(xml: &str, input: &str, e: &roxmltree::Error) -> UrdfError {
 }
 
 impl<'a, 'input> Reader<'a, 'input> {
+    /// The 1-based line of `node`'s start (as `Document::text_pos_at`, which scans the text
+    /// from its start at every call).
     fn line(&self, node: Node) -> u32 {
-        self.doc.text_pos_at(node.range().start).row
+        let pos = node.range().start;
+        let line = self.line_starts.partition_point(|&s| s <= pos);
+        u32::try_from(line).unwrap_or(u32::MAX)
     }
 
     /// Refuses xacro elements (`<xacro:…>`) with the advice to expand the file.
