@@ -107,7 +107,8 @@ fn sat(x: f64) -> f64 {
     x.clamp(-1.0, 1.0)
 }
 
-/// The robust super-twisting pose controller (see the [module documentation](self)):
+/// The robust super-twisting pose controller (the cause it answers: `docs/model.md`, "Why
+/// super-twisting runs diverge"):
 /// `τ = M(δJ + u1) + C q̇ + g`, `u1 = −σ |s|^ρ sat(s/φ) + μ`, `μ̇ = −Σ sat(s/φ)`,
 /// `s = q̇ − x3,ref`, with `J⁺` damped on the conditioning and `x3,ref` bounded.
 /// [`Controller::step`] does not allocate.
