@@ -86,6 +86,10 @@ class Model:
         joint, a movable branch that is not locked) or ``ModelError``.
         """
     @staticmethod
+    def _from_json(json: str, gravity: ArrayLike) -> "Model":
+        """The model of a description written by ``__reduce__`` (pickling): the chain as
+        JSON and gravity."""
+    @staticmethod
     def paper_arm(gravity: Optional[ArrayLike] = None) -> "Model":
         """The paper's 5-DOF arm (e2 up; gravity ``(0, -9.81, 0)`` m/s² unless given)."""
     @property
