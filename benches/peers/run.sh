@@ -20,7 +20,9 @@ PIN_VERSION=4.1.0
 URDFDOM_HEADERS_VERSION=3.0.0
 EIGEN_VERSION=3.4.1
 ERD_VERSION=6.0.0
-CPU_TARGET=native
+# The CPU both sides are compiled for: `native` (this machine) or, for what a default
+# `cargo build --release` gives, `CPU_TARGET=x86-64 bash benches/peers/run.sh`.
+CPU_TARGET=${CPU_TARGET:-native}
 
 venv=target/peers-venv
 work=target/peers
