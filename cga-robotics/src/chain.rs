@@ -509,6 +509,12 @@ impl Chain {
         (0..self.joints.len()).map(|i| self.parent(i)).collect()
     }
 
+    /// The parents, `None` when `parents` has the wrong length.
+    fn parent_list_checked(&self) -> Option<Vec<Option<usize>>> {
+        (self.parents.is_empty() || self.parents.len() == self.joints.len())
+            .then(|| self.parent_list())
+    }
+
     /// The body the tool is fixed to: [`ToolFrame::body`], or the last body.
     pub fn tool_body(&self) -> usize {
         self.tool
@@ -784,14 +790,6 @@ impl Chain {
             .zip(isometry_numbers(&other.tool.pose).iter())
             .for_each(|(x, y)| upd(*x, *y));
         Some(worst)
-    }
-}
-
-impl Chain {
-    /// The parents, `None` when `parents` has the wrong length.
-    fn parent_list_checked(&self) -> Option<Vec<Option<usize>>> {
-        (self.parents.is_empty() || self.parents.len() == self.joints.len())
-            .then(|| self.parent_list())
     }
 }
 

@@ -862,6 +862,18 @@ pub(crate) fn from_parent<const SERIAL: bool, T: Copy>(
     }
 }
 
+/// Panics with a clear message when `f_ext` does not hold one wrench per body.
+#[inline]
+#[track_caller]
+pub(crate) fn check_wrenches(model: &Model, f_ext: &[nalgebra::Vector6<f64>]) {
+    assert!(
+        f_ext.len() == model.njoints(),
+        "f_ext has {} wrenches but the model has {} bodies",
+        f_ext.len(),
+        model.njoints()
+    );
+}
+
 /// Panics with a clear message when a joint vector has the wrong length.
 #[inline]
 #[track_caller]

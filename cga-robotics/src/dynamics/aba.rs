@@ -24,7 +24,7 @@
 use crate::cga::Line;
 use crate::forward_dynamics::DynamicsError;
 use crate::forward_kinematics::placements;
-use crate::model::{check_len, from_parent, Data, Model};
+use crate::model::{check_len, check_wrenches, from_parent, Data, Model};
 use crate::rnea::cross_force;
 use crate::rnea::set_external_wrenches;
 use ga::Commutator;
@@ -207,13 +207,7 @@ pub fn aba_with_external_from_kinematics<'d>(
     let n = model.nq();
     check_len("qd", qd, n);
     check_len("tau", tau, n);
-    assert_eq!(
-        f_ext.len(),
-        model.njoints(),
-        "f_ext has {} wrenches but the model has {} bodies",
-        f_ext.len(),
-        model.njoints()
-    );
+    check_wrenches(model, f_ext);
     set_external_wrenches(model, data, f_ext);
     aba_pass(model, data, qd, tau, true)?;
     Ok(&data.qdd)

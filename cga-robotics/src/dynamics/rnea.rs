@@ -19,7 +19,7 @@
 use crate::cga::Line;
 use crate::forward_kinematics::motor_action;
 use crate::forward_kinematics::placements;
-use crate::model::{check_len, from_parent, Data, Model, Wrench};
+use crate::model::{check_len, check_wrenches, from_parent, Data, Model, Wrench};
 use ga::Commutator;
 use nalgebra::{DVector, Vector3, Vector6};
 
@@ -222,13 +222,7 @@ pub fn rnea_with_external_from_kinematics<'d>(
     let n = model.nq();
     check_len("qd", qd, n);
     check_len("qdd", qdd, n);
-    assert_eq!(
-        f_ext.len(),
-        model.njoints(),
-        "f_ext has {} wrenches but the model has {} bodies",
-        f_ext.len(),
-        model.njoints()
-    );
+    check_wrenches(model, f_ext);
     set_external_wrenches(model, data, f_ext);
     rnea_pass(model, data, Some(qd), Some(qdd), true, true);
     data.tau.copy_from(&data.rhs);

@@ -87,6 +87,23 @@ fn rotation_origin(model: &Model, data: &Data, frame: usize) -> (Matrix3<f64>, V
     (a.rotation, a.translation)
 }
 
+/// Checks and zeroes a frame Jacobian's `out`, brings the axes up to date, and gives the
+/// frame's body, rotation and origin (`None` for a frame on the base: `out` stays zero).
+fn prepare_jacobian(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    out: &mut DMatrix<f64>,
+) -> Option<(usize, Matrix3<f64>, Vector3<f64>)> {
+    let n = model.njoints();
+    assert_eq!(out.shape(), (6, n), "out must be 6×{n}");
+    data.ensure_axes(model);
+    out.fill(0.0);
+    let body = model.frames()[frame].body?;
+    let (r, p) = rotation_origin(model, data, frame);
+    Some((body, r, p))
+}
+
 /// A screw `(ω, v_o)` as `[linear; angular]` in `reference` for a frame with rotation `r` and
 /// origin `p`.
 #[inline]
@@ -119,14 +136,9 @@ pub fn frame_jacobian(
     reference: ReferenceFrame,
     out: &mut DMatrix<f64>,
 ) {
-    let n = model.njoints();
-    assert_eq!(out.shape(), (6, n), "out must be 6×{n}");
-    data.ensure_axes(model);
-    out.fill(0.0);
-    let Some(body) = model.frames()[frame].body else {
+    let Some((body, r, p)) = prepare_jacobian(model, data, frame, out) else {
         return;
     };
-    let (r, p) = rotation_origin(model, data, frame);
     for j in model.supports(body) {
         out.column_mut(j)
             .copy_from(&express(&data.axes[j], &r, &p, reference));
@@ -146,14 +158,9 @@ pub fn frame_jacobian_time_variation(
     reference: ReferenceFrame,
     out: &mut DMatrix<f64>,
 ) {
-    let n = model.njoints();
-    assert_eq!(out.shape(), (6, n), "out must be 6×{n}");
-    data.ensure_axes(model);
-    out.fill(0.0);
-    let Some(body) = model.frames()[frame].body else {
+    let Some((body, r, p)) = prepare_jacobian(model, data, frame, out) else {
         return;
     };
-    let (r, p) = rotation_origin(model, data, frame);
     let v = data.velocities[body];
     let (wb, vb) = (v.direction(), v.moment());
     let pdot = vb + wb.cross(&p);
